@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because HDF5's CMake module needs it.
+project(rods VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RODS_SANITIZE "Build with sanitizers: address,undefined or thread" "")
+option(RODS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra)
+if(RODS_SANITIZE)
+  add_compile_options(-fsanitize=${RODS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${RODS_SANITIZE})
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(cereal REQUIRED)
+find_package(Catch2 REQUIRED)
+find_package(CLI11 REQUIRED)
+if(RODS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(parallel)
+add_subdirectory(io)
+add_subdirectory(apps)
+
+enable_testing()
+add_subdirectory(tests)
+if(RODS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,86 @@
+#pragma once
+// Vertex-edge contact detection between spheropolygons (model.md, after Alonso-Marroquin).
+// Every (vertex of a, edge of b) and (vertex of b, edge of a) pair within range is one feature
+// contact. Exact while the overlap is below the smaller width; see coresCross for the deep case.
+#include <algorithm>
+#include <cmath>
+
+#include "vec2.hpp"
+
+namespace rods {
+
+// A particle's shape in world coordinates, as the narrowphase needs it.
+struct WorldShape {
+  const double* vx;  // world vertex coordinates, vertex_count of them
+  const double* vy;
+  int vertex_count;
+  int edge_count;
+  double radius;
+};
+
+struct VertexEdgeHit {
+  double delta;  // r_v + r_e - distance
+  Vec2 normal;   // unit vector from the vertex towards the closest edge point
+  Vec2 point;    // contact point on the radical line of the two disks
+};
+
+// Tests vertex V (sweep radius r_v) against the edge X0 + t e (sweep radius r_e).
+// Returns true when the gap -delta is <= range.
+inline bool vertexEdge(const Vec2& v, const Vec2& x0, const Vec2& e, double r_v, double r_e,
+                       double range, VertexEdgeHit& hit) {
+  const double e2 = e.squaredNorm();
+  const double t = e2 > 0.0 ? std::clamp((v - x0).dot(e) / e2, 0.0, 1.0) : 0.0;
+  const Vec2 d = x0 + t * e - v;
+  const double dist2 = d.squaredNorm();
+  const double reach = r_v + r_e + range;
+  if (dist2 > reach * reach) return false;
+  const double dist = std::sqrt(dist2);
+  hit.delta = r_v + r_e - dist;
+  if (dist > 0.0) {
+    hit.normal = d / dist;
+  } else {
+    // Vertex exactly on the core: no direction is defined; pick the edge normal (or x for points).
+    hit.normal = e2 > 0.0 ? Vec2(perp(e) / std::sqrt(e2)) : Vec2(1.0, 0.0);
+  }
+  hit.point = v + hit.normal * (dist > 0.0 ? (r_v * r_v - r_e * r_e + dist2) / (2.0 * dist) : r_v);
+  return true;
+}
+
+// Calls emit(owner, vertex, edge, hit) for every feature contact of the pair, in key order
+// (owner 0 first, then vertex, then edge). Between two disks (no edges on either side) the single
+// vertex-vertex contact is reported once, with owner 0.
+template <class Emit>
+inline void forEachFeatureContact(const WorldShape& a, const WorldShape& b, double range,
+                                  Emit&& emit) {
+  VertexEdgeHit hit;
+  auto vertexAgainstEdges = [&](const WorldShape& p, const WorldShape& q, int owner) {
+    for (int i = 0; i < p.vertex_count; ++i) {
+      const Vec2 v(p.vx[i], p.vy[i]);
+      for (int k = 0; k < q.edge_count; ++k) {
+        const int k1 = (k + 1 == q.vertex_count) ? 0 : k + 1;
+        const Vec2 x0(q.vx[k], q.vy[k]);
+        const Vec2 e(q.vx[k1] - q.vx[k], q.vy[k1] - q.vy[k]);
+        if (vertexEdge(v, x0, e, p.radius, q.radius, range, hit)) emit(owner, i, k, hit);
+      }
+    }
+  };
+  if (a.edge_count == 0 && b.edge_count == 0) {
+    const Vec2 va(a.vx[0], a.vy[0]);
+    const Vec2 vb(b.vx[0], b.vy[0]);
+    if (vertexEdge(va, vb, Vec2(0, 0), a.radius, b.radius, range, hit)) emit(0, 0, 0, hit);
+    return;
+  }
+  vertexAgainstEdges(a, b, 0);
+  vertexAgainstEdges(b, a, 1);
+}
+
+// True when the core segments of two rods properly intersect: the overlap is then at least a
+// full width and the vertex-edge method no longer sees it (a deep-overlap diagnostic).
+inline bool segmentsCross(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q1) {
+  const Vec2 r = p1 - p0, s = q1 - q0;
+  const double d1 = cross(r, q0 - p0), d2 = cross(r, q1 - p0);
+  const double d3 = cross(s, p0 - q0), d4 = cross(s, p1 - q0);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+}  // namespace rods

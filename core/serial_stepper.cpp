@@ -1,0 +1,81 @@
+#include "serial_stepper.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace rods {
+
+using laws::ConstantCohesion;
+using laws::CundallStrack;
+using laws::NoCohesion;
+using laws::NoFriction;
+
+SerialStepper::SerialStepper(World& world, StepperOptions options) : w_(world) {
+  const ModelParams& p = w_.params;
+  if (!(p.dt > 0.0)) throw std::invalid_argument("dt must be > 0");
+  double diameter = 0.0;
+  for (const Shape& s : w_.shapes) diameter = std::max(diameter, 2.0 * s.radius);
+  if (diameter <= 0.0) diameter = 1.0;
+  cell_size_ = (options.cell_size > 0.0 ? options.cell_size : 1.0) * diameter;
+  particlesChanged();
+}
+
+void SerialStepper::particlesChanged() {
+  geometry_.layout(w_);
+  laid_out_for_ = w_.particles.size();
+}
+
+template <class Integrator, class Law>
+void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
+  World& w = w_;
+  ParticleStore& p = w.particles;
+  if (laid_out_for_ != p.size()) particlesChanged();
+  const int m0 = p.first_mobile, n = p.size();
+  const double range = w.params.contactRange();
+
+  Integrator::predict(p.x, m0, n);
+  Integrator::predict(p.y, m0, n);
+  Integrator::predict(p.th, m0, n);
+
+  computeGeometry(w, geometry_, range, 0, n);
+  broadphase_.findPairs(geometry_.boxes, p.id.data(), m0, cell_size_, pairs_);
+
+  next_contacts_.clear();
+  NarrowphaseStats np;
+  narrowphase(w, geometry_, pairs_.data(), 0, pairs_.size(), range, next_contacts_, np);
+  if constexpr (Law::kFriction) carrySprings(w.contacts, next_contacts_.data(), next_contacts_.size());
+  evaluateForces(w, law, next_contacts_.data(), 0, next_contacts_.size());
+  gatherForces(p, next_contacts_.data(), next_contacts_.size());
+
+  const double dt = w.params.dt;
+  integrator.correct(p.x, p.fx.data(), p.inv_mass.data(), w.params.gravity.x(), dt, m0, n);
+  integrator.correct(p.y, p.fy.data(), p.inv_mass.data(), w.params.gravity.y(), dt, m0, n);
+  integrator.correct(p.th, p.tau.data(), p.inv_inertia.data(), 0.0, dt, m0, n);
+
+  w.contacts.swap(next_contacts_);
+  ++w.step;
+  w.time = static_cast<double>(w.step) * dt;
+  stats_ = StepStats{pairs_.size(), np.contacts, np.core_crossings, np.max_overlap};
+}
+
+void SerialStepper::step() {
+  const ModelParams& p = w_.params;
+  const bool f = p.hasFriction(), c = p.hasCohesion();
+  // One switch per step, outside every per-contact loop.
+  if (w_.integrator == IntegratorKind::Gear5) {
+    Gear5 gear{};
+    gear.coef.c[0] = w_.gear_c0;
+    if (f && c) stepWith(gear, laws::makeLaw<CundallStrack, ConstantCohesion>(p));
+    else if (f) stepWith(gear, laws::makeLaw<CundallStrack, NoCohesion>(p));
+    else if (c) stepWith(gear, laws::makeLaw<NoFriction, ConstantCohesion>(p));
+    else stepWith(gear, laws::makeLaw<NoFriction, NoCohesion>(p));
+  } else {
+    const VelocityVerlet verlet{};
+    if (f && c) stepWith(verlet, laws::makeLaw<CundallStrack, ConstantCohesion>(p));
+    else if (f) stepWith(verlet, laws::makeLaw<CundallStrack, NoCohesion>(p));
+    else if (c) stepWith(verlet, laws::makeLaw<NoFriction, ConstantCohesion>(p));
+    else stepWith(verlet, laws::makeLaw<NoFriction, NoCohesion>(p));
+  }
+}
+
+}  // namespace rods

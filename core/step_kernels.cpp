@@ -1,0 +1,108 @@
+#include "step_kernels.hpp"
+
+#include <cmath>
+
+#include "feature_key.hpp"
+
+namespace rods {
+
+void WorldGeometry::layout(const World& w) {
+  const ParticleStore& p = w.particles;
+  const int n = p.size();
+  offset.resize(n + 1);
+  offset[0] = 0;
+  for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + w.shapes[p.shape[i]].vertexCount();
+  vx.resize(offset[n]);
+  vy.resize(offset[n]);
+  boxes.resize(n);
+}
+
+void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin, int end) {
+  const ParticleStore& p = w.particles;
+  const double grow = 0.5 * margin;
+  for (int i = begin; i < end; ++i) {
+    const Shape& s = w.shapes[p.shape[i]];
+    const double c = std::cos(p.th[0][i]), sn = std::sin(p.th[0][i]);
+    const double cx = p.x[0][i], cy = p.y[0][i];
+    const int o = g.offset[i];
+    const double r = s.radius + grow;
+    Aabb box{cx, cy, cx, cy};
+    bool first = true;
+    for (int k = 0; k < s.vertexCount(); ++k) {
+      const Vec2& v = s.vertices[k];
+      const double x = cx + c * v.x() - sn * v.y();
+      const double y = cy + sn * v.x() + c * v.y();
+      g.vx[o + k] = x;
+      g.vy[o + k] = y;
+      if (first) {
+        box = Aabb{x, y, x, y};
+        first = false;
+      } else {
+        box.x0 = std::min(box.x0, x); box.y0 = std::min(box.y0, y);
+        box.x1 = std::max(box.x1, x); box.y1 = std::max(box.y1, y);
+      }
+    }
+    g.boxes[i] = Aabb{box.x0 - r, box.y0 - r, box.x1 + r, box.y1 + r};
+  }
+}
+
+void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
+                 std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
+                 NarrowphaseStats& stats) {
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t id_a = static_cast<std::uint32_t>(pairs[k] >> 32);
+    const std::uint32_t id_b = static_cast<std::uint32_t>(pairs[k]);
+    const int a = w.index_of_id[id_a], b = w.index_of_id[id_b];
+    const WorldShape sa = g.shapeOf(w, a), sb = g.shapeOf(w, b);
+    forEachFeatureContact(sa, sb, range, [&](int owner, int vertex, int edge, const VertexEdgeHit& h) {
+      Contact c;
+      c.key = FeatureKey::pack(id_a, id_b, owner, vertex, edge);
+      c.a = a;
+      c.b = b;
+      // hit.normal points from the vertex to its edge; store the normal from b to a.
+      const double s = owner == 0 ? -1.0 : 1.0;
+      c.nx = s * h.normal.x();
+      c.ny = s * h.normal.y();
+      c.px = h.point.x();
+      c.py = h.point.y();
+      c.delta = h.delta;
+      out.push_back(c);
+      stats.max_overlap = std::max(stats.max_overlap, h.delta);
+      ++stats.contacts;
+    });
+    if (sa.vertex_count == 2 && sb.vertex_count == 2 &&
+        segmentsCross(Vec2(sa.vx[0], sa.vy[0]), Vec2(sa.vx[1], sa.vy[1]), Vec2(sb.vx[0], sb.vy[0]),
+                      Vec2(sb.vx[1], sb.vy[1])))
+      ++stats.core_crossings;
+  }
+}
+
+void carrySprings(const std::vector<Contact>& previous, Contact* next, std::size_t count) {
+  std::size_t i = 0;
+  const std::size_t n_prev = previous.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint64_t key = next[k].key;
+    while (i < n_prev && previous[i].key < key) ++i;
+    if (i < n_prev && previous[i].key == key) {
+      next[k].xi_x = previous[i].xi_x;
+      next[k].xi_y = previous[i].xi_y;
+    }
+  }
+}
+
+void gatherForces(ParticleStore& p, const Contact* contacts, std::size_t count) {
+  std::fill(p.fx.begin(), p.fx.end(), 0.0);
+  std::fill(p.fy.begin(), p.fy.end(), 0.0);
+  std::fill(p.tau.begin(), p.tau.end(), 0.0);
+  for (std::size_t k = 0; k < count; ++k) {
+    const Contact& c = contacts[k];
+    p.fx[c.a] += c.fx;
+    p.fy[c.a] += c.fy;
+    p.tau[c.a] += c.tau_a;
+    p.fx[c.b] -= c.fx;
+    p.fy[c.b] -= c.fy;
+    p.tau[c.b] += c.tau_b;
+  }
+}
+
+}  // namespace rods

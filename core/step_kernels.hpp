@@ -1,0 +1,71 @@
+#pragma once
+// The stages of one time step as kernels over index ranges. The serial stepper runs each over the
+// whole range; the parallel stepper runs them per tile. None of them allocates per contact.
+#include <cstdint>
+#include <vector>
+
+#include "broadphase.hpp"
+#include "contact.hpp"
+#include "contact_geometry.hpp"
+#include "laws/contact_law.hpp"
+#include "world.hpp"
+
+namespace rods {
+
+// World-frame vertices of every particle, flat, with a CSR offset per particle.
+struct WorldGeometry {
+  std::vector<std::int32_t> offset;  // size n + 1
+  std::vector<double> vx, vy;
+  std::vector<Aabb> boxes;
+
+  // Sizes the buffers for the particles' shapes (call when particles were added).
+  void layout(const World& w);
+  WorldShape shapeOf(const World& w, int i) const {
+    const Shape& s = w.shapes[w.particles.shape[i]];
+    const int o = offset[i];
+    return WorldShape{vx.data() + o, vy.data() + o, s.vertexCount(), s.edgeCount(), s.radius};
+  }
+};
+
+// Transforms body vertices to world frame and computes bounding boxes grown by margin/2, so two
+// boxes overlap whenever the shapes are within `margin` of each other.
+void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin, int end);
+
+struct NarrowphaseStats {
+  std::uint64_t contacts = 0;
+  std::uint64_t core_crossings = 0;  // rod pairs whose core segments intersect (overlap >= w)
+  double max_overlap = 0.0;
+};
+
+// Appends the feature contacts of pairs [begin, end) (id pairs, sorted) in key order.
+void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
+                 std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
+                 NarrowphaseStats& stats);
+
+// Copies tangential springs from the previous step's contacts (sorted by key) into the new ones
+// (sorted by key) by a merge over both lists: no searches. Keys that vanished are dropped.
+void carrySprings(const std::vector<Contact>& previous, Contact* next, std::size_t count);
+
+// Evaluates the contact law on contacts [begin, end).
+template <class Law>
+void evaluateForces(const World& w, const Law& law, Contact* contacts, std::size_t begin,
+                    std::size_t end) {
+  const ParticleStore& p = w.particles;
+  const double dt = w.params.dt;
+  const double inv_dt = 1.0 / dt;
+  for (std::size_t k = begin; k < end; ++k) {
+    Contact& c = contacts[k];
+    const int a = c.a, b = c.b;
+    const laws::BodyMotion ma{Vec2(p.x[0][a], p.y[0][a]), Vec2(p.x[1][a], p.y[1][a]) * inv_dt,
+                              p.th[1][a] * inv_dt};
+    const laws::BodyMotion mb{Vec2(p.x[0][b], p.y[0][b]), Vec2(p.x[1][b], p.y[1][b]) * inv_dt,
+                              p.th[1][b] * inv_dt};
+    const double m_eff = 1.0 / (p.inv_mass[a] + p.inv_mass[b]);
+    law.apply(c, ma, mb, m_eff, dt);
+  }
+}
+
+// Sums contact forces into the particles' accumulators in contact-key order (deterministic).
+void gatherForces(ParticleStore& p, const Contact* contacts, std::size_t count);
+
+}  // namespace rods

@@ -1,0 +1,74 @@
+#include "world.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "feature_key.hpp"
+
+namespace rods {
+
+std::uint32_t World::addShape(const Shape& s) {
+  if (s.vertexCount() < 1 || s.vertexCount() > FeatureKey::kMaxVertices)
+    throw std::invalid_argument("shape must have 1.." + std::to_string(FeatureKey::kMaxVertices) +
+                                " vertices, got " + std::to_string(s.vertexCount()));
+  shapes.push_back(s);
+  return static_cast<std::uint32_t>(shapes.size() - 1);
+}
+
+namespace {
+std::uint32_t nextId(const World& w) {
+  if (w.index_of_id.size() > FeatureKey::kMaxId)
+    throw std::length_error("too many particles for the 24-bit contact key");
+  return static_cast<std::uint32_t>(w.index_of_id.size());
+}
+}  // namespace
+
+std::uint32_t World::addParticle(std::uint32_t shape, const Vec2& pos, double angle,
+                                 const Vec2& vel, double omega) {
+  if (shape >= shapes.size()) throw std::out_of_range("unknown shape index");
+  const AreaMoments m = areaMoments(shapes[shape]);
+  const std::uint32_t pid = nextId(*this);
+  const int idx = particles.add(pid, shape, params.density * m.area,
+                                params.density * m.second_moment, false, pos, angle, vel, omega,
+                                params.dt);
+  index_of_id.push_back(idx);
+  return pid;
+}
+
+std::uint32_t World::addWall(const Vec2& a, const Vec2& b, double radius) {
+  const WallPlacement wp = makeWall(a, b, radius);
+  const std::uint32_t shape = addShape(wp.shape);
+  const std::uint32_t pid = nextId(*this);
+  const int idx = particles.add(pid, shape, 1.0, 1.0, true, wp.centre, wp.angle, Vec2(0, 0), 0.0,
+                                params.dt);
+  index_of_id.push_back(idx);
+  return pid;
+}
+
+double World::meanMobileMass() const {
+  const ParticleStore& p = particles;
+  if (p.mobileCount() == 0) return 0.0;
+  double sum = 0;
+  for (int i = p.first_mobile; i < p.size(); ++i) sum += p.mass[i];
+  return sum / p.mobileCount();
+}
+
+double World::kineticEnergy() const {
+  const ParticleStore& p = particles;
+  const double dt = params.dt;
+  double e = 0;
+  for (int i = p.first_mobile; i < p.size(); ++i) {
+    const double vx = p.x[1][i] / dt, vy = p.y[1][i] / dt, w = p.th[1][i] / dt;
+    e += 0.5 * p.mass[i] * (vx * vx + vy * vy) + 0.5 * w * w / p.inv_inertia[i];
+  }
+  return e;
+}
+
+void addBox(World& w, double width, double height, double r) {
+  if (!(width > 0) || !(height > 0)) throw std::invalid_argument("box width and height must be > 0");
+  w.addWall(Vec2(-2 * r, -r), Vec2(width + 2 * r, -r), r);   // bottom
+  w.addWall(Vec2(-r, 0), Vec2(-r, height), r);               // left
+  w.addWall(Vec2(width + r, 0), Vec2(width + r, height), r); // right
+}
+
+}  // namespace rods

@@ -1,0 +1,42 @@
+#pragma once
+// Everything that defines the state of a simulation: shapes, particles, model parameters, the
+// contact list with its history, and the clock. Steppers advance a World; hashes and checkpoints
+// read it.
+#include <cstdint>
+#include <vector>
+
+#include "contact.hpp"
+#include "integrator.hpp"
+#include "params.hpp"
+#include "particles.hpp"
+#include "shape.hpp"
+
+namespace rods {
+
+struct World {
+  ModelParams params;
+  IntegratorKind integrator = IntegratorKind::Gear5;
+  double gear_c0 = 3.0 / 16.0;  // 3/20 is the textbook value for position-only forces
+  std::vector<Shape> shapes;
+  ParticleStore particles;
+  std::vector<std::int32_t> index_of_id;  // dense index of every particle id
+  std::vector<Contact> contacts;          // sorted by key; carries the tangential springs
+  std::uint64_t step = 0;
+  double time = 0.0;
+
+  std::uint32_t addShape(const Shape& s);
+  // Adds a mobile particle of the given shape, mass from rho * area; returns its id.
+  std::uint32_t addParticle(std::uint32_t shape, const Vec2& pos, double angle,
+                            const Vec2& vel = Vec2(0, 0), double omega = 0.0);
+  // Adds a fixed wall from a to b with the given sweep radius; must precede mobile particles.
+  std::uint32_t addWall(const Vec2& a, const Vec2& b, double radius = 0.5);
+  // Mass-weighted mean over mobile particles (the m of Bo = F_c / (m g)).
+  double meanMobileMass() const;
+  double kineticEnergy() const;
+};
+
+// Adds the paper's box: left, right and bottom walls whose inner faces are x = 0, x = width,
+// y = 0, reaching up to `height`.
+void addBox(World& w, double width, double height, double wall_radius = 0.5);
+
+}  // namespace rods

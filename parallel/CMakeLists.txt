@@ -1,0 +1,1 @@
+# The flow-graph stepper (issue 3) lives here; nothing yet.

@@ -1,0 +1,75 @@
+// The cell broadphase finds exactly the overlapping bounding-box pairs, each once.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <vector>
+
+#include "broadphase.hpp"
+#include "random.hpp"
+#include "step_kernels.hpp"
+
+using namespace rods;
+
+namespace {
+std::vector<std::uint64_t> bruteForce(const std::vector<Aabb>& b, const std::vector<std::uint32_t>& id,
+                                      int first_mobile) {
+  std::vector<std::uint64_t> out;
+  for (size_t i = 0; i < b.size(); ++i)
+    for (size_t j = i + 1; j < b.size(); ++j) {
+      if (static_cast<int>(j) < first_mobile || !b[i].overlaps(b[j])) continue;
+      const auto lo = std::min(id[i], id[j]), hi = std::max(id[i], id[j]);
+      out.push_back(std::uint64_t(lo) << 32 | hi);
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+}  // namespace
+
+TEST_CASE("cell broadphase equals brute force on random elongated boxes", "[broadphase]") {
+  Random rng(3);
+  for (double cell : {0.3, 1.0, 4.0, 50.0}) {
+    std::vector<Aabb> boxes;
+    std::vector<std::uint32_t> ids;
+    // Two fixed "walls" first, one long box crossing everything and one far outside.
+    boxes.push_back({-1, -1, 41, 0});
+    boxes.push_back({-1000, -1000, -999, -999});
+    for (int i = 0; i < 400; ++i) {
+      const double x = rng.uniform(0, 40), y = rng.uniform(0, 30);
+      const double wx = rng.uniform(0.2, 10), wy = rng.uniform(0.2, 10);
+      boxes.push_back({x, y, x + wx, y + wy});
+    }
+    // A box exactly on a cell border and one far away (grid coarsening).
+    boxes.push_back({4.0, 4.0, 5.0, 5.0});
+    boxes.push_back({5000, 5000, 5001, 5001});
+    for (size_t i = 0; i < boxes.size(); ++i) ids.push_back(static_cast<std::uint32_t>(boxes.size() - 1 - i));
+    CellBroadphase bp;
+    std::vector<std::uint64_t> pairs;
+    bp.findPairs(boxes, ids.data(), 2, cell, pairs);
+    INFO("cell size " << cell);
+    CHECK(pairs == bruteForce(boxes, ids, 2));
+    CHECK(bp.cellCount() <= 8 * static_cast<int>(boxes.size()) + 64);
+  }
+}
+
+TEST_CASE("no mobile particles: no pairs", "[broadphase]") {
+  std::vector<Aabb> boxes{{0, 0, 1, 1}, {0, 0, 1, 1}};
+  std::vector<std::uint32_t> ids{0, 1};
+  CellBroadphase bp;
+  std::vector<std::uint64_t> pairs{99};
+  bp.findPairs(boxes, ids.data(), 2, 1.0, pairs);
+  CHECK(pairs.empty());
+}
+
+TEST_CASE("springs are carried by feature key and dropped when the key vanishes", "[cache]") {
+  std::vector<Contact> prev(3), next(3);
+  prev[0].key = 10; prev[0].xi_x = 1;
+  prev[1].key = 20; prev[1].xi_x = 2;
+  prev[2].key = 30; prev[2].xi_x = 3;
+  next[0].key = 5;
+  next[1].key = 20;
+  next[2].key = 31;
+  carrySprings(prev, next.data(), next.size());
+  CHECK(next[0].xi_x == 0);
+  CHECK(next[1].xi_x == 2);
+  CHECK(next[2].xi_x == 0);
+}
