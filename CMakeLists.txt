@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(RODS_SANITIZE "Build with sanitizers: address,undefined or thread" "")
+set(RODS_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 option(RODS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra)

@@ -1,1 +1,3 @@
-
+add_executable(bench_serial_step bench_serial_step.cpp)
+target_link_libraries(bench_serial_step PRIVATE rods_core benchmark::benchmark)
+target_include_directories(bench_serial_step PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
