@@ -2,7 +2,8 @@
 // Cell-list broadphase suited to elongated particles: every particle is binned into each cell its
 // bounding box touches, so cells can be small (about a width) even for d = 10 rods. A pair is
 // reported only by the cell holding the lower-left corner of the two boxes' intersection, so
-// each overlapping pair appears exactly once without a hash set.
+// each overlapping pair appears exactly once without a hash set, and a band of cell rows can be
+// processed on its own (the parallel stepper's tiles).
 #include <cstdint>
 #include <vector>
 
@@ -13,21 +14,53 @@ struct Aabb {
   bool overlaps(const Aabb& o) const { return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1; }
 };
 
-class CellBroadphase {
- public:
-  // cell_size: edge of the square cells. Boxes [0, first_mobile) are fixed (never paired together).
-  // Appends to `pairs` every overlapping pair as (id_lo << 32 | id_hi), sorted ascending.
-  void findPairs(const std::vector<Aabb>& boxes, const std::uint32_t* ids, int first_mobile,
-                 double cell_size, std::vector<std::uint64_t>& pairs);
+// A uniform grid of square cells; coordinates outside are clamped to the border cells.
+struct CellGrid {
+  double x0 = 0, y0 = 0, h = 1, inv_h = 1;
+  int nx = 1, ny = 1;
+  CellGrid() = default;
+  CellGrid(double x0_, double y0_, double h_, int nx_, int ny_)
+      : x0(x0_), y0(y0_), h(h_), inv_h(1.0 / h_), nx(nx_), ny(ny_) {}
+  int cellX(double x) const {
+    const double c = (x - x0) * inv_h;
+    return c <= 0 ? 0 : (c >= nx ? nx - 1 : static_cast<int>(c));
+  }
+  int cellY(double y) const {
+    const double c = (y - y0) * inv_h;
+    return c <= 0 ? 0 : (c >= ny ? ny - 1 : static_cast<int>(c));
+  }
+  // Covers `bounds` with cells of edge `h`, coarsened so that there are at most max_cells.
+  static CellGrid covering(const Aabb& bounds, double h, double max_cells);
+};
 
-  int cellCount() const { return nx_ * ny_; }
+// Finds the overlapping pairs among `members` whose home cell lies in rows [row0, row1).
+// Members must be ascending indices; indices below first_mobile are fixed and never paired
+// together. Appends (id_lo << 32 | id_hi) to `pairs`, sorted ascending within this call.
+class CellPairFinder {
+ public:
+  void findPairs(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
+                 const std::int32_t* members, std::size_t member_count, const std::uint32_t* ids,
+                 int first_mobile, std::vector<std::uint64_t>& pairs);
   std::size_t entryCount() const { return entries_.size(); }
 
  private:
-  int nx_ = 0, ny_ = 0;
-  std::vector<std::int32_t> cell_start_;  // CSR offsets, nx*ny + 1
-  std::vector<std::int32_t> entries_;     // particle indices grouped by cell
-  std::vector<std::int32_t> range_;       // per particle: cx0, cy0, cx1, cy1 (cx0 > cx1: unbinned)
+  std::vector<std::int32_t> cell_start_;  // CSR offsets over the band's cells
+  std::vector<std::int32_t> entries_;     // member indices grouped by cell
+  std::vector<std::int32_t> range_;       // per member: cx0, cy0, cx1, cy1 (cx0 > cx1: outside)
+  std::vector<std::int32_t> fill_;
+};
+
+// The serial broadphase: one grid over the mobile particles' boxes, all rows, all particles.
+class CellBroadphase {
+ public:
+  void findPairs(const std::vector<Aabb>& boxes, const std::uint32_t* ids, int first_mobile,
+                 double cell_size, std::vector<std::uint64_t>& pairs);
+  int cellCount() const { return grid_.nx * grid_.ny; }
+
+ private:
+  CellGrid grid_;
+  CellPairFinder finder_;
+  std::vector<std::int32_t> all_;
 };
 
 }  // namespace rods

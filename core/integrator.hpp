@@ -27,49 +27,52 @@ struct GearCoefficients {
 };
 
 // 6-value Gear predictor-corrector for one column set (one degree of freedom).
+// The per-particle operations are exposed so that range and index-list drivers share them.
 struct Gear5 {
   GearCoefficients coef = GearCoefficients::velocityDependent();
 
-  static void predict(GearColumns& r, int begin, int end) {
-    double* r0 = r[0].data(); double* r1 = r[1].data(); double* r2 = r[2].data();
-    double* r3 = r[3].data(); double* r4 = r[4].data(); const double* r5 = r[5].data();
-    for (int i = begin; i < end; ++i) {  // Pascal triangle
-      r0[i] += r1[i] + r2[i] + r3[i] + r4[i] + r5[i];
-      r1[i] += 2 * r2[i] + 3 * r3[i] + 4 * r4[i] + 5 * r5[i];
-      r2[i] += 3 * r3[i] + 6 * r4[i] + 10 * r5[i];
-      r3[i] += 4 * r4[i] + 10 * r5[i];
-      r4[i] += 5 * r5[i];
-    }
+  static void predictOne(GearColumns& r, int i) {  // Pascal triangle
+    r[0][i] += r[1][i] + r[2][i] + r[3][i] + r[4][i] + r[5][i];
+    r[1][i] += 2 * r[2][i] + 3 * r[3][i] + 4 * r[4][i] + 5 * r[5][i];
+    r[2][i] += 3 * r[3][i] + 6 * r[4][i] + 10 * r[5][i];
+    r[3][i] += 4 * r[4][i] + 10 * r[5][i];
+    r[4][i] += 5 * r[5][i];
   }
-  // accel[i] is the force (or torque) of particle i, inv[i] its inverse mass (or inertia).
+  // force: the force (or torque), inv: inverse mass (or inertia), bias: extra acceleration
+  // (gravity), h = dt^2 / 2.
+  void correctOne(GearColumns& r, double force, double inv, double bias, double h, int i) const {
+    const double delta = h * (force * inv + bias) - r[2][i];
+    for (int k = 0; k < kGearOrder; ++k) r[k][i] += coef.c[k] * delta;
+  }
+  static void predict(GearColumns& r, int begin, int end) {
+    for (int i = begin; i < end; ++i) predictOne(r, i);
+  }
   void correct(GearColumns& r, const double* force, const double* inv, double bias, double dt,
                int begin, int end) const {
     const double h = 0.5 * dt * dt;
-    for (int i = begin; i < end; ++i) {
-      const double delta = h * (force[i] * inv[i] + bias) - r[2][i];
-      for (int k = 0; k < kGearOrder; ++k) r[k][i] += coef.c[k] * delta;
-    }
+    for (int i = begin; i < end; ++i) correctOne(r, force[i], inv[i], bias, h, i);
   }
 };
 
 // Velocity Verlet on the same columns: r1 holds the velocity used for the force evaluation (the
 // half-step velocity after predict), r2 holds a dt^2/2.
 struct VelocityVerlet {
+  static void predictOne(GearColumns& r, int i) {
+    r[0][i] += r[1][i] + r[2][i];
+    r[1][i] += r[2][i];
+  }
+  void correctOne(GearColumns& r, double force, double inv, double bias, double h, int i) const {
+    const double a = h * (force * inv + bias);
+    r[1][i] += a;
+    r[2][i] = a;
+  }
   static void predict(GearColumns& r, int begin, int end) {
-    double* r0 = r[0].data(); double* r1 = r[1].data(); const double* r2 = r[2].data();
-    for (int i = begin; i < end; ++i) {
-      r0[i] += r1[i] + r2[i];
-      r1[i] += r2[i];
-    }
+    for (int i = begin; i < end; ++i) predictOne(r, i);
   }
   void correct(GearColumns& r, const double* force, const double* inv, double bias, double dt,
                int begin, int end) const {
     const double h = 0.5 * dt * dt;
-    for (int i = begin; i < end; ++i) {
-      const double a = h * (force[i] * inv[i] + bias);
-      r[1][i] += a;
-      r[2][i] = a;
-    }
+    for (int i = begin; i < end; ++i) correctOne(r, force[i], inv[i], bias, h, i);
   }
 };
 

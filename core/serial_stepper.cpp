@@ -5,9 +5,7 @@
 
 namespace rods {
 
-using laws::ConstantCohesion;
 using laws::CundallStrack;
-using laws::NoCohesion;
 using laws::NoFriction;
 
 SerialStepper::SerialStepper(World& world, StepperOptions options) : w_(world) {
@@ -25,7 +23,7 @@ void SerialStepper::particlesChanged() {
   laid_out_for_ = w_.particles.size();
 }
 
-template <class Integrator, class Law>
+template <class Integrator, class Law, bool kCohesion>
 void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
   World& w = w_;
   ParticleStore& p = w.particles;
@@ -45,6 +43,7 @@ void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
   narrowphase(w, geometry_, pairs_.data(), 0, pairs_.size(), range, next_contacts_, np);
   if constexpr (Law::kFriction) carrySprings(w.contacts, next_contacts_.data(), next_contacts_.size());
   evaluateForces(w, law, next_contacts_.data(), 0, next_contacts_.size());
+  if constexpr (kCohesion) applyCohesion(w, next_contacts_.data(), 0, next_contacts_.size());
   gatherForces(p, next_contacts_.data(), next_contacts_.size());
 
   const double dt = w.params.dt;
@@ -58,23 +57,24 @@ void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
   stats_ = StepStats{pairs_.size(), np.contacts, np.core_crossings, np.max_overlap};
 }
 
-void SerialStepper::step() {
+template <class Integrator>
+void SerialStepper::stepWithIntegrator(const Integrator& integrator) {
   const ModelParams& p = w_.params;
-  const bool f = p.hasFriction(), c = p.hasCohesion();
   // One switch per step, outside every per-contact loop.
+  const bool f = p.hasFriction(), c = p.hasCohesion();
+  if (f && c) stepWith<Integrator, laws::ContactLaw<CundallStrack>, true>(integrator, laws::makeLaw<CundallStrack>(p));
+  else if (f) stepWith<Integrator, laws::ContactLaw<CundallStrack>, false>(integrator, laws::makeLaw<CundallStrack>(p));
+  else if (c) stepWith<Integrator, laws::ContactLaw<NoFriction>, true>(integrator, laws::makeLaw<NoFriction>(p));
+  else stepWith<Integrator, laws::ContactLaw<NoFriction>, false>(integrator, laws::makeLaw<NoFriction>(p));
+}
+
+void SerialStepper::step() {
   if (w_.integrator == IntegratorKind::Gear5) {
     Gear5 gear{};
     gear.coef.c[0] = w_.gear_c0;
-    if (f && c) stepWith(gear, laws::makeLaw<CundallStrack, ConstantCohesion>(p));
-    else if (f) stepWith(gear, laws::makeLaw<CundallStrack, NoCohesion>(p));
-    else if (c) stepWith(gear, laws::makeLaw<NoFriction, ConstantCohesion>(p));
-    else stepWith(gear, laws::makeLaw<NoFriction, NoCohesion>(p));
+    stepWithIntegrator(gear);
   } else {
-    const VelocityVerlet verlet{};
-    if (f && c) stepWith(verlet, laws::makeLaw<CundallStrack, ConstantCohesion>(p));
-    else if (f) stepWith(verlet, laws::makeLaw<CundallStrack, NoCohesion>(p));
-    else if (c) stepWith(verlet, laws::makeLaw<NoFriction, ConstantCohesion>(p));
-    else stepWith(verlet, laws::makeLaw<NoFriction, NoCohesion>(p));
+    stepWithIntegrator(VelocityVerlet{});
   }
 }
 

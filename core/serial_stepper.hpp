@@ -36,8 +36,10 @@ class SerialStepper {
   void particlesChanged();
 
  private:
-  template <class Integrator, class Law>
+  template <class Integrator, class Law, bool kCohesion>
   void stepWith(const Integrator& integrator, const Law& law);
+  template <class Integrator>
+  void stepWithIntegrator(const Integrator& integrator);
 
   World& w_;
   double cell_size_ = 1.0;

@@ -65,6 +65,16 @@ void evaluateForces(const World& w, const Law& law, Contact* contacts, std::size
   }
 }
 
+// Adds the cohesive attraction to contacts [begin, end) (scenes with Bo > 0 only).
+inline void applyCohesion(const World& w, Contact* contacts, std::size_t begin, std::size_t end) {
+  const ParticleStore& p = w.particles;
+  const laws::ConstantCohesion law{w.params.cohesion_force};
+  for (std::size_t k = begin; k < end; ++k) {
+    Contact& c = contacts[k];
+    laws::addCohesion(c, law, Vec2(p.x[0][c.a], p.y[0][c.a]), Vec2(p.x[0][c.b], p.y[0][c.b]));
+  }
+}
+
 // Sums contact forces into the particles' accumulators in contact-key order (deterministic).
 void gatherForces(ParticleStore& p, const Contact* contacts, std::size_t count);
 

@@ -1,6 +1,7 @@
 #pragma once
-// A contact law composed at compile time from a normal, a tangential and a cohesive part.
-// Disabled parts (NoFriction, NoCohesion) cost nothing: their branches are removed by if constexpr.
+// The contact law composed at compile time: Hertz normal repulsion with damping plus a tangential
+// part (CundallStrack or NoFriction, whose branch is removed by if constexpr). Cohesion is its own
+// kernel (applyCohesion), run only when the scene has it, so the step graph can leave it out.
 #include "../contact.hpp"
 #include "../params.hpp"
 #include "../vec2.hpp"
@@ -17,14 +18,12 @@ struct BodyMotion {
   double omega;
 };
 
-template <class Tangential, class Cohesion>
+template <class Tangential>
 struct ContactLaw {
   HertzNormal normal;
   Tangential tangential;
-  Cohesion cohesion;
 
   static constexpr bool kFriction = Tangential::enabled;
-  static constexpr bool kCohesion = Cohesion::enabled;
 
   // Fills c.fx, c.fy, c.tau_a, c.tau_b (and updates the spring) from the contact geometry.
   void apply(Contact& c, const BodyMotion& a, const BodyMotion& b, double m_eff, double dt) const {
@@ -34,9 +33,7 @@ struct ContactLaw {
     const Vec2 v_rel = a.velocity + crossZ(a.omega, ra) - b.velocity - crossZ(b.omega, rb);
     const double v_n = v_rel.dot(n);
     const double f_el = normal.elastic(c.delta);
-    double f_n = normal.repulsive(c.delta, f_el, m_eff, -v_n);
-    if constexpr (kCohesion) f_n -= cohesion.attraction();
-    Vec2 f = f_n * n;
+    Vec2 f = normal.repulsive(c.delta, f_el, m_eff, -v_n) * n;
     if constexpr (kFriction) {
       Vec2 xi(c.xi_x, c.xi_y);
       f += tangential.force(xi, n, v_rel - v_n * n, f_el, m_eff, dt);
@@ -50,13 +47,25 @@ struct ContactLaw {
   }
 };
 
-template <class Tangential, class Cohesion>
-ContactLaw<Tangential, Cohesion> makeLaw(const ModelParams& p) {
-  ContactLaw<Tangential, Cohesion> law{};
+template <class Tangential>
+ContactLaw<Tangential> makeLaw(const ModelParams& p) {
+  ContactLaw<Tangential> law{};
   law.normal = HertzNormal{p.k_n, p.gamma_n};
   if constexpr (Tangential::enabled) law.tangential = Tangential{p.k_t, p.gamma_t, p.mu};
-  if constexpr (Cohesion::enabled) law.cohesion = Cohesion{p.cohesion_force};
   return law;
+}
+
+// Adds the constant attraction -F_c n (on a; +F_c n on b) and its torques to a contact that
+// already holds its repulsive and tangential force.
+inline void addCohesion(Contact& c, const ConstantCohesion& law, const Vec2& centre_a,
+                        const Vec2& centre_b) {
+  const Vec2 n(c.nx, c.ny);
+  const Vec2 p(c.px, c.py);
+  const Vec2 f = -law.attraction() * n;
+  c.fx += f.x();
+  c.fy += f.y();
+  c.tau_a += cross(p - centre_a, f);
+  c.tau_b -= cross(p - centre_b, f);
 }
 
 }  // namespace rods::laws

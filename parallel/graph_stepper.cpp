@@ -1,0 +1,555 @@
+#include "graph_stepper.hpp"
+
+#include <tbb/flow_graph.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "step_kernels.hpp"
+
+namespace rods {
+
+namespace {
+
+using Node = tbb::flow::continue_node<tbb::flow::continue_msg>;
+using laws::CundallStrack;
+using laws::NoFriction;
+
+struct SpringRecord {
+  std::uint64_t key;
+  double xi_x, xi_y;
+};
+
+// Everything one band owns. Particles are owned by the band of their box's lower edge.
+struct Band {
+  int row0 = 0, row1 = 0;
+  std::vector<std::int32_t> owned;       // particles owned at the start of the step (ascending)
+  std::vector<std::int32_t> owned_next;  // particles owned after predict (ascending)
+  std::vector<std::int32_t> far_movers;  // moved by more than one band in this step's predict
+  std::vector<std::int32_t> members;     // walls + owned_next of this band and the one below
+  CellPairFinder finder;
+  std::vector<std::uint64_t> pairs;
+  std::vector<Contact> contacts;  // key-sorted: pairs are sorted, features come in key order
+  NarrowphaseStats stats;
+  // Incidence of the band's contacts, in key order: per owned particle ("own") and per particle
+  // of the band below ("low"); entries are contact index * 2 + (particle is b).
+  std::vector<std::int32_t> own_start, own_ref, low_start, low_ref;
+  std::vector<SpringRecord> springs_prev, springs_next;
+  std::int32_t bad_particle = -1;  // non-finite or outside the box after predict
+  double kinetic_energy = 0;
+};
+
+}  // namespace
+
+struct GraphStepper::Impl {
+  World& w;
+  GraphOptions opt;
+  SceneFeatures features;
+  BandLayout layout;
+  double cell = 1.0;
+  double max_box_height = 1.0;
+  bool has_box = false;
+  Aabb box_limits{0, 0, 0, 0};
+  Aabb domain{0, 0, 0, 0};
+  WorldGeometry geometry;
+  std::vector<Band> bands;
+  std::vector<std::int32_t> walls;
+  std::vector<std::int32_t> band_of, slot_of;
+  std::vector<std::int32_t> spring_band, spring_begin, spring_count;  // -1: import buffer
+  std::vector<SpringRecord> imported_springs;
+  std::unique_ptr<tbb::global_control> allow_oversubscription;  // threads > cores (tests)
+  tbb::task_arena arena;
+  std::unique_ptr<tbb::flow::graph> graph;
+  std::unique_ptr<tbb::flow::broadcast_node<tbb::flow::continue_msg>> start;
+  std::vector<std::unique_ptr<Node>> nodes;
+  std::vector<std::string> names;
+  int laid_out_for = -1;
+  bool relayout_wanted = false;
+
+  Impl(World& world, const GraphOptions& o, int threads) : w(world), opt(o) {
+    if (threads > tbb::info::default_concurrency())
+      allow_oversubscription = std::make_unique<tbb::global_control>(
+          tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    arena.initialize(threads);
+  }
+
+  // ---- layout and ownership -------------------------------------------------------------
+  void rebuild(int threads);
+  void importSprings();
+  void exportContacts();
+  template <class Integrator, class Tangential, bool kCohesion>
+  void buildGraph(const Integrator& integrator);
+  void buildGraphForScene();
+
+  // ---- stages ------------------------------------------------------------------------------
+  template <class Integrator>
+  void predict(int b);
+  void bin(int b);
+  void broadphase(int b);
+  void narrow(int b);
+  void springs(int b);
+  template <class Tangential>
+  void force(int b, const laws::ContactLaw<Tangential>& law);
+  void cohesion(int b);
+  void gather(int b);
+  template <class Integrator>
+  void correct(int b, const Integrator& integrator);
+  void analysis(int b);
+
+  Node& add(const std::string& name, std::function<void()> body) {
+    names.push_back(name);
+    nodes.push_back(std::make_unique<Node>(*graph, [body](const tbb::flow::continue_msg&) { body(); }));
+    return *nodes.back();
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Layout
+
+void GraphStepper::Impl::rebuild(int threads) {
+  ParticleStore& p = w.particles;
+  const int n = p.size();
+  const double range = w.params.contactRange();
+  geometry.layout(w);
+  computeGeometry(w, geometry, range, 0, n);
+  walls.clear();
+  for (int i = 0; i < p.first_mobile; ++i) walls.push_back(i);
+
+  double diameter = 0.0;
+  max_box_height = 0.0;
+  for (const Shape& s : w.shapes) diameter = std::max(diameter, 2.0 * s.radius);
+  for (int i = p.first_mobile; i < n; ++i)
+    max_box_height = std::max(max_box_height, 2.0 * w.shapes[p.shape[i]].boundingRadius() + range);
+  if (diameter <= 0) diameter = 1.0;
+  cell = (opt.cell_size > 0 ? opt.cell_size : 1.0) * diameter;
+
+  // The box, if walls bound the scene: particles must stay inside its x-range and above its floor.
+  has_box = !walls.empty();
+  if (has_box) {
+    box_limits = geometry.boxes[0];
+    for (int i : walls) {
+      const Aabb& b = geometry.boxes[i];
+      box_limits = Aabb{std::min(box_limits.x0, b.x0), std::min(box_limits.y0, b.y0),
+                        std::max(box_limits.x1, b.x1), std::max(box_limits.y1, b.y1)};
+    }
+  }
+  // The domain covers the mobile particles with room to move; the walls are clipped to it.
+  Aabb m{0, 0, 1, 1};
+  if (p.mobileCount() > 0) {
+    m = geometry.boxes[p.first_mobile];
+    for (int i = p.first_mobile + 1; i < n; ++i) {
+      const Aabb& b = geometry.boxes[i];
+      m = Aabb{std::min(m.x0, b.x0), std::min(m.y0, b.y0), std::max(m.x1, b.x1), std::max(m.y1, b.y1)};
+    }
+  }
+  const double pad = 2.0 * max_box_height + 2.0 * cell;
+  domain = Aabb{m.x0 - pad, m.y0 - pad, m.x1 + pad, m.y1 + pad};
+  if (has_box) {  // nothing moves outside the walls: no need to cover more than the box
+    domain.x0 = std::max(domain.x0, box_limits.x0);
+    domain.x1 = std::min(domain.x1, box_limits.x1);
+    domain.y0 = std::max(domain.y0, box_limits.y0);
+  }
+  layout = BandLayout::make(domain, cell, max_box_height, std::max(1, opt.bands_per_thread * threads));
+
+  bands.assign(layout.band_count, Band{});
+  band_of.assign(n, -1);
+  slot_of.assign(n, -1);
+  for (int b = 0; b < layout.band_count; ++b) {
+    bands[b].row0 = layout.row0(b);
+    bands[b].row1 = layout.row1(b);
+  }
+  for (int i = p.first_mobile; i < n; ++i) {
+    const int b = layout.bandOfY(geometry.boxes[i].y0);
+    band_of[i] = b;
+    bands[b].owned.push_back(i);
+  }
+  importSprings();
+  laid_out_for = n;
+  relayout_wanted = false;
+  buildGraphForScene();
+}
+
+void GraphStepper::Impl::importSprings() {
+  const ParticleStore& p = w.particles;
+  const int n = p.size();
+  spring_band.assign(n, -1);
+  spring_begin.assign(n, 0);
+  spring_count.assign(n, 0);
+  imported_springs.clear();
+  if (!features.friction) return;
+  // Bucket the world's springs by their mobile particle ("spring owner"), keeping key order.
+  auto owner = [&](const Contact& c) { return c.a >= p.first_mobile ? c.a : c.b; };
+  for (const Contact& c : w.contacts) ++spring_count[owner(c)];
+  int sum = 0;
+  for (int i = 0; i < n; ++i) {
+    spring_begin[i] = sum;
+    sum += spring_count[i];
+  }
+  imported_springs.resize(sum);
+  std::vector<int> fill(spring_begin);
+  for (const Contact& c : w.contacts) imported_springs[fill[owner(c)]++] = {c.key, c.xi_x, c.xi_y};
+}
+
+void GraphStepper::Impl::exportContacts() {
+  std::size_t total = 0;
+  for (const Band& b : bands) total += b.contacts.size();
+  w.contacts.clear();
+  w.contacts.reserve(total);
+  for (const Band& b : bands) w.contacts.insert(w.contacts.end(), b.contacts.begin(), b.contacts.end());
+  std::sort(w.contacts.begin(), w.contacts.end(),
+            [](const Contact& x, const Contact& y) { return x.key < y.key; });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stages
+
+template <class Integrator>
+void GraphStepper::Impl::predict(int b) {
+  Band& band = bands[b];
+  ParticleStore& p = w.particles;
+  const double range = w.params.contactRange();
+  band.far_movers.clear();
+  band.bad_particle = -1;
+  for (const std::int32_t i : band.owned) {
+    Integrator::predictOne(p.x, i);
+    Integrator::predictOne(p.y, i);
+    Integrator::predictOne(p.th, i);
+    computeGeometry(w, geometry, range, i, i + 1);
+    const Aabb& box = geometry.boxes[i];
+    const double cx = p.x[0][i], cy = p.y[0][i];
+    const bool finite = std::isfinite(box.x0) && std::isfinite(box.y0) && std::isfinite(box.x1) &&
+                        std::isfinite(box.y1);
+    if (!finite || (has_box && (cx < box_limits.x0 || cx > box_limits.x1 || cy < box_limits.y0))) {
+      if (band.bad_particle < 0) band.bad_particle = i;
+      band_of[i] = b;  // keep the bookkeeping consistent; the step reports the error
+      continue;
+    }
+    const int nb = layout.bandOfY(box.y0);
+    band_of[i] = nb;
+    if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
+  }
+}
+
+void GraphStepper::Impl::bin(int b) {
+  Band& band = bands[b];
+  band.owned_next.clear();
+  for (int nb = std::max(0, b - 1); nb <= std::min(layout.band_count - 1, b + 1); ++nb)
+    for (const std::int32_t i : bands[nb].owned)
+      if (band_of[i] == b) band.owned_next.push_back(i);
+  for (const Band& other : bands)  // rare: particles that jumped over a whole band
+    for (const std::int32_t i : other.far_movers)
+      if (band_of[i] == b) band.owned_next.push_back(i);
+  std::sort(band.owned_next.begin(), band.owned_next.end());
+  for (std::size_t s = 0; s < band.owned_next.size(); ++s) slot_of[band.owned_next[s]] = static_cast<int>(s);
+}
+
+void GraphStepper::Impl::broadphase(int b) {
+  Band& band = bands[b];
+  band.members.assign(walls.begin(), walls.end());
+  const std::vector<std::int32_t>& own = band.owned_next;
+  if (b > 0) {
+    const std::vector<std::int32_t>& low = bands[b - 1].owned_next;
+    const std::size_t base = band.members.size();
+    band.members.resize(base + low.size() + own.size());
+    std::merge(low.begin(), low.end(), own.begin(), own.end(), band.members.begin() + base);
+  } else {
+    band.members.insert(band.members.end(), own.begin(), own.end());
+  }
+  band.pairs.clear();
+  band.finder.findPairs(layout.grid, band.row0, band.row1, geometry.boxes, band.members.data(),
+                        band.members.size(), w.particles.id.data(), w.particles.first_mobile,
+                        band.pairs);
+}
+
+void GraphStepper::Impl::narrow(int b) {
+  Band& band = bands[b];
+  const int first_mobile = w.particles.first_mobile;
+  band.contacts.clear();
+  band.stats = NarrowphaseStats{};
+  narrowphase(w, geometry, band.pairs.data(), 0, band.pairs.size(), w.params.contactRange(),
+              band.contacts, band.stats);
+  // Incidence lists by counting sort; contacts are visited in key order, so every particle's
+  // list is key-ordered.
+  const std::size_t n_own = band.owned_next.size();
+  const std::size_t n_low = b > 0 ? bands[b - 1].owned_next.size() : 0;
+  band.own_start.assign(n_own + 1, 0);
+  band.low_start.assign(n_low + 1, 0);
+  for (const Contact& c : band.contacts)
+    for (const std::int32_t i : {c.a, c.b})
+      if (i >= first_mobile) ++(band_of[i] == b ? band.own_start : band.low_start)[slot_of[i] + 1];
+  for (std::size_t s = 0; s < n_own; ++s) band.own_start[s + 1] += band.own_start[s];
+  for (std::size_t s = 0; s < n_low; ++s) band.low_start[s + 1] += band.low_start[s];
+  band.own_ref.resize(band.own_start.back());
+  band.low_ref.resize(band.low_start.back());
+  std::vector<std::int32_t>& own_fill = band.own_start;  // reused as cursors, restored below
+  std::vector<std::int32_t>& low_fill = band.low_start;
+  for (std::size_t k = 0; k < band.contacts.size(); ++k) {
+    const Contact& c = band.contacts[k];
+    for (int side = 0; side < 2; ++side) {
+      const std::int32_t i = side == 0 ? c.a : c.b;
+      if (i < first_mobile) continue;
+      const std::int32_t ref = static_cast<std::int32_t>(2 * k + side);
+      if (band_of[i] == b) band.own_ref[own_fill[slot_of[i]]++] = ref;
+      else band.low_ref[low_fill[slot_of[i]]++] = ref;
+    }
+  }
+  // The cursors now point at each list's end, which is the next list's start: shift back.
+  for (std::size_t s = n_own; s > 0; --s) own_fill[s] = own_fill[s - 1];
+  own_fill[0] = 0;
+  for (std::size_t s = n_low; s > 0; --s) low_fill[s] = low_fill[s - 1];
+  low_fill[0] = 0;
+}
+
+void GraphStepper::Impl::springs(int b) {
+  const int first_mobile = w.particles.first_mobile;
+  for (Contact& c : bands[b].contacts) {
+    const std::int32_t owner = c.a >= first_mobile ? c.a : c.b;
+    const int sb = spring_band[owner];
+    const SpringRecord* rec = (sb < 0 ? imported_springs.data() : bands[sb].springs_prev.data()) +
+                              spring_begin[owner];
+    for (int k = 0; k < spring_count[owner]; ++k)  // a particle's handful of contacts
+      if (rec[k].key == c.key) {
+        c.xi_x = rec[k].xi_x;
+        c.xi_y = rec[k].xi_y;
+        break;
+      }
+  }
+}
+
+template <class Tangential>
+void GraphStepper::Impl::force(int b, const laws::ContactLaw<Tangential>& law) {
+  Band& band = bands[b];
+  evaluateForces(w, law, band.contacts.data(), 0, band.contacts.size());
+}
+
+void GraphStepper::Impl::cohesion(int b) {
+  Band& band = bands[b];
+  applyCohesion(w, band.contacts.data(), 0, band.contacts.size());
+}
+
+void GraphStepper::Impl::gather(int b) {
+  Band& band = bands[b];
+  ParticleStore& p = w.particles;
+  const int first_mobile = p.first_mobile;
+  const Band* above = b + 1 < layout.band_count ? &bands[b + 1] : nullptr;
+  const bool friction = features.friction;
+  if (friction) band.springs_next.clear();
+  for (std::size_t s = 0; s < band.owned_next.size(); ++s) {
+    const std::int32_t i = band.owned_next[s];
+    // Merge this band's and the upper band's key-ordered lists: the serial key order exactly.
+    const std::int32_t* u = band.own_ref.data() + band.own_start[s];
+    const std::int32_t* u_end = band.own_ref.data() + band.own_start[s + 1];
+    const std::int32_t* v = above ? above->low_ref.data() + above->low_start[s] : nullptr;
+    const std::int32_t* v_end = above ? above->low_ref.data() + above->low_start[s + 1] : nullptr;
+    double fx = 0.0, fy = 0.0, tau = 0.0;
+    const int spring_start = friction ? static_cast<int>(band.springs_next.size()) : 0;
+    while (u != u_end || v != v_end) {
+      const Contact* c;
+      std::int32_t ref;
+      if (v == v_end || (u != u_end && band.contacts[*u >> 1].key < above->contacts[*v >> 1].key)) {
+        ref = *u++;
+        c = &band.contacts[ref >> 1];
+      } else {
+        ref = *v++;
+        c = &above->contacts[ref >> 1];
+      }
+      if ((ref & 1) == 0) {
+        fx += c->fx;
+        fy += c->fy;
+        tau += c->tau_a;
+      } else {
+        fx -= c->fx;
+        fy -= c->fy;
+        tau += c->tau_b;
+      }
+      if (friction && (((ref & 1) == 0) == (c->a >= first_mobile)))  // i owns this spring
+        band.springs_next.push_back({c->key, c->xi_x, c->xi_y});
+    }
+    p.fx[i] = fx;
+    p.fy[i] = fy;
+    p.tau[i] = tau;
+    if (friction) {
+      spring_band[i] = b;
+      spring_begin[i] = spring_start;
+      spring_count[i] = static_cast<int>(band.springs_next.size()) - spring_start;
+    }
+  }
+}
+
+template <class Integrator>
+void GraphStepper::Impl::correct(int b, const Integrator& integrator) {
+  ParticleStore& p = w.particles;
+  const double h = 0.5 * w.params.dt * w.params.dt;
+  const Vec2 g = w.params.gravity;
+  for (const std::int32_t i : bands[b].owned_next) {
+    integrator.correctOne(p.x, p.fx[i], p.inv_mass[i], g.x(), h, i);
+    integrator.correctOne(p.y, p.fy[i], p.inv_mass[i], g.y(), h, i);
+    integrator.correctOne(p.th, p.tau[i], p.inv_inertia[i], 0.0, h, i);
+  }
+}
+
+void GraphStepper::Impl::analysis(int b) {
+  const ParticleStore& p = w.particles;
+  const double dt = w.params.dt;
+  double e = 0;
+  for (const std::int32_t i : bands[b].owned_next) {
+    const double vx = p.x[1][i] / dt, vy = p.y[1][i] / dt, om = p.th[1][i] / dt;
+    e += 0.5 * p.mass[i] * (vx * vx + vy * vy) + 0.5 * om * om / p.inv_inertia[i];
+  }
+  bands[b].kinetic_energy = e;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Graph
+
+template <class Integrator, class Tangential, bool kCohesion>
+void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
+  using tbb::flow::make_edge;
+  const laws::ContactLaw<Tangential> law = laws::makeLaw<Tangential>(w.params);
+  const int B = layout.band_count;
+  nodes.clear();
+  names.clear();
+  graph = std::make_unique<tbb::flow::graph>();
+  start = std::make_unique<tbb::flow::broadcast_node<tbb::flow::continue_msg>>(*graph);
+  std::vector<Node*> pred(B), binn(B), bp(B), np(B), last_force(B), gat(B), cor(B);
+  auto tag = [](const char* stage, int b) { return std::string(stage) + "/" + std::to_string(b); };
+  for (int b = 0; b < B; ++b) pred[b] = &add(tag("predict", b), [this, b] { predict<Integrator>(b); });
+  Node& predicted = add("predicted", [] {});  // every predict done: particles may cross bands
+  for (int b = 0; b < B; ++b) binn[b] = &add(tag("bin", b), [this, b] { bin(b); });
+  for (int b = 0; b < B; ++b) bp[b] = &add(tag("broadphase", b), [this, b] { broadphase(b); });
+  for (int b = 0; b < B; ++b) np[b] = &add(tag("narrowphase", b), [this, b] { narrow(b); });
+  for (int b = 0; b < B; ++b) {
+    Node* prev = np[b];
+    if constexpr (Tangential::enabled) {
+      Node& s = add(tag("springs", b), [this, b] { springs(b); });
+      make_edge(*prev, s);
+      prev = &s;
+    }
+    Node& f = add(tag("force", b), [this, b, law] { force(b, law); });
+    make_edge(*prev, f);
+    prev = &f;
+    if constexpr (kCohesion) {
+      Node& c = add(tag("cohesion", b), [this, b] { cohesion(b); });
+      make_edge(*prev, c);
+      prev = &c;
+    }
+    last_force[b] = prev;
+  }
+  for (int b = 0; b < B; ++b) gat[b] = &add(tag("gather", b), [this, b] { gather(b); });
+  for (int b = 0; b < B; ++b) cor[b] = &add(tag("correct", b), [this, b, integrator] { correct(b, integrator); });
+  for (int b = 0; b < B; ++b) {
+    make_edge(*start, *pred[b]);
+    make_edge(*pred[b], predicted);
+    make_edge(predicted, *binn[b]);
+    make_edge(*binn[b], *bp[b]);
+    if (b > 0) make_edge(*binn[b - 1], *bp[b]);  // the band below's particles reach into b
+    make_edge(*bp[b], *np[b]);
+    if (b > 0) make_edge(*binn[b - 1], *np[b]);  // slots of the band below (implied; explicit)
+    make_edge(*last_force[b], *gat[b]);
+    if (b + 1 < B) make_edge(*last_force[b + 1], *gat[b]);  // contacts above b hold b's too
+    make_edge(*gat[b], *cor[b]);
+  }
+  if (opt.analysis)
+    for (int b = 0; b < B; ++b) {
+      Node& a = add(tag("analysis", b), [this, b] { analysis(b); });
+      make_edge(*cor[b], a);
+    }
+}
+
+void GraphStepper::Impl::buildGraphForScene() {
+  const bool f = features.friction, c = features.cohesion;
+  auto build = [&](const auto& integ) {
+    using I = std::decay_t<decltype(integ)>;
+    if (f && c) buildGraph<I, CundallStrack, true>(integ);
+    else if (f) buildGraph<I, CundallStrack, false>(integ);
+    else if (c) buildGraph<I, NoFriction, true>(integ);
+    else buildGraph<I, NoFriction, false>(integ);
+  };
+  arena.execute([&] {
+    if (w.integrator == IntegratorKind::Gear5) {
+      Gear5 gear{};
+      gear.coef.c[0] = w.gear_c0;
+      build(gear);
+    } else {
+      build(VelocityVerlet{});
+    }
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+
+GraphStepper::GraphStepper(World& world, GraphOptions options) {
+  if (!(world.params.dt > 0.0)) throw std::invalid_argument("dt must be > 0");
+  if (options.threads < 0) throw std::invalid_argument("threads must be >= 0 (0: all cores)");
+  threads_ = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  impl_ = std::make_unique<Impl>(world, options, threads_);
+  impl_->features = SceneFeatures::of(world, options.analysis);
+  impl_->rebuild(threads_);
+}
+
+GraphStepper::~GraphStepper() = default;
+
+void GraphStepper::particlesChanged() {
+  impl_->exportContacts();
+  impl_->rebuild(threads_);
+}
+
+void GraphStepper::syncWorld() { impl_->exportContacts(); }
+
+int GraphStepper::bandCount() const { return impl_->layout.band_count; }
+
+std::vector<std::string> GraphStepper::nodeNames() const { return impl_->names; }
+
+void GraphStepper::step() {
+  Impl& m = *impl_;
+  World& w = m.w;
+  if (m.laid_out_for != w.particles.size()) particlesChanged();
+  m.arena.execute([&] {
+    m.start->try_put(tbb::flow::continue_msg());
+    m.graph->wait_for_all();
+  });
+  // Serial epilogue in band order: deterministic reductions and checks.
+  StepStats st;
+  InSituAnalysis an;
+  std::int32_t bad = -1;
+  for (Band& b : m.bands) {
+    st.candidate_pairs += b.pairs.size();
+    st.contacts += b.stats.contacts;
+    st.core_crossings += b.stats.core_crossings;
+    st.max_overlap = std::max(st.max_overlap, b.stats.max_overlap);
+    if (bad < 0 && b.bad_particle >= 0) bad = b.bad_particle;
+    an.kinetic_energy += b.kinetic_energy;
+    an.contacts += b.contacts.size();
+    b.owned.swap(b.owned_next);
+    if (m.features.friction) b.springs_prev.swap(b.springs_next);
+    // Particles that leave the domain stay correct (cells clamp) but unbalance the bands.
+    if (!m.relayout_wanted)
+      for (std::int32_t i : b.owned) {
+        const Aabb& box = m.geometry.boxes[i];
+        if (box.y1 > m.domain.y1 || box.y0 < m.domain.y0 || box.x0 < m.domain.x0 || box.x1 > m.domain.x1) {
+          m.relayout_wanted = true;
+          break;
+        }
+      }
+  }
+  stats_ = st;
+  analysis_ = an;
+  ++w.step;
+  w.time = static_cast<double>(w.step) * w.params.dt;
+  if (bad >= 0) {
+    std::ostringstream msg;
+    msg << "particle id " << w.particles.id[bad] << " left the box or became non-finite at step "
+        << w.step << ": position (" << w.particles.x[0][bad] << ", " << w.particles.y[0][bad]
+        << "), box x in [" << m.box_limits.x0 << ", " << m.box_limits.x1 << "], floor y = "
+        << m.box_limits.y0;
+    throw std::runtime_error(msg.str());
+  }
+  if (m.relayout_wanted) particlesChanged();
+}
+
+}  // namespace rods

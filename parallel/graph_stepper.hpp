@@ -1,0 +1,71 @@
+#pragma once
+// The time step as one oneTBB flow graph over bands of cells (see band_layout.hpp), built once
+// and re-run every step. Per band b:
+//
+//   predict/b -> [all predicts] -> bin/b -> broadphase/b -> narrowphase/b -> springs/b -> force/b
+//     -> cohesion/b -> gather/b -> correct/b -> analysis/b
+//
+// with the cross-band edges the data needs: bin/b waits for every predict (a particle may have
+// moved into b from anywhere), broadphase/b for bin/{b-1,b}, gather/b for the forces of bands
+// {b, b+1} (a particle's contacts live in its band and the one above). springs/ exists only with
+// friction, cohesion/ only with Bo > 0, analysis/ only when measured in-situ.
+//
+// Forces are written once per feature contact and summed per particle in contact-key order, so
+// the result is bit-identical to the SerialStepper for any thread count and band layout.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "band_layout.hpp"
+#include "scene_features.hpp"
+#include "serial_stepper.hpp"
+#include "world.hpp"
+
+namespace rods {
+
+struct GraphOptions {
+  int threads = 0;            // 0: all cores
+  bool analysis = false;      // in-situ kinetic energy and contact counts per step
+  double cell_size = 0.0;     // in sweep diameters; 0: 1
+  int bands_per_thread = 8;   // layout target; results do not depend on it
+};
+
+struct InSituAnalysis {
+  double kinetic_energy = 0;
+  std::uint64_t contacts = 0;
+};
+
+class GraphStepper {
+ public:
+  GraphStepper(World& world, GraphOptions options = {});
+  ~GraphStepper();
+  GraphStepper(const GraphStepper&) = delete;
+  GraphStepper& operator=(const GraphStepper&) = delete;
+
+  void step();
+  void run(std::uint64_t steps) {
+    for (std::uint64_t s = 0; s < steps; ++s) step();
+  }
+  // Writes the contacts (key-sorted, with springs) back into world.contacts, as the serial
+  // stepper keeps them; call before hashing or saving the world.
+  void syncWorld();
+  // Call after adding particles to the world between steps.
+  void particlesChanged();
+
+  const StepStats& lastStats() const { return stats_; }
+  const InSituAnalysis& lastAnalysis() const { return analysis_; }
+  // Names of the graph's nodes, "stage/band", in construction order.
+  std::vector<std::string> nodeNames() const;
+  int bandCount() const;
+  int threads() const { return threads_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  StepStats stats_;
+  InSituAnalysis analysis_;
+  int threads_ = 1;
+};
+
+}  // namespace rods

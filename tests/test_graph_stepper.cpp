@@ -1,0 +1,187 @@
+// The flow-graph stepper against the serial reference: bit-identical for any thread count and
+// band layout, pruned per scene, and robust at the edges of its tiling.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <set>
+
+#include "graph_stepper.hpp"
+#include "packed_bed.hpp"
+#include "random.hpp"
+#include "state_hash.hpp"
+#include "support.hpp"
+
+using namespace rods;
+
+namespace {
+
+// A dense packed bed kicked with random velocities: collisions from the first step.
+World kickedPile(int count, double bo, double mu, double speed = 2.0) {
+  PackedBedSpec spec;
+  spec.count = count;
+  spec.aspect_ratio = 3;
+  spec.bond_number = bo;
+  ModelParams p;
+  p.mu = mu;
+  World w = makePackedBed(spec, p);
+  Random rng(11);
+  for (int i = w.particles.first_mobile; i < w.particles.size(); ++i) {
+    w.particles.x[1][i] = rng.uniform(-speed, speed) * w.params.dt;
+    w.particles.y[1][i] = rng.uniform(-speed, speed) * w.params.dt;
+    w.particles.th[1][i] = rng.uniform(-3, 3) * w.params.dt;
+  }
+  return w;
+}
+
+std::uint64_t serialHash(World w, int steps) {
+  SerialStepper s(w);
+  s.run(steps);
+  return stateHash(w);
+}
+
+std::uint64_t graphHash(World w, int steps, GraphOptions o) {
+  GraphStepper g(w, o);
+  g.run(steps);
+  g.syncWorld();
+  return stateHash(w);
+}
+
+std::set<std::string> stages(const GraphStepper& g) {
+  std::set<std::string> s;
+  for (const std::string& n : g.nodeNames()) s.insert(n.substr(0, n.find('/')));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("graph stepper equals the serial stepper bit for bit, for 1, 2, 3, 4 and 8 threads",
+          "[graph][determinism]") {
+  const World pile = kickedPile(600, 1e3, 0.5);
+  const int steps = 2000;
+  const std::uint64_t reference = serialHash(pile, steps);
+  {
+    World probe = pile;
+    GraphStepper g(probe, GraphOptions{2});
+    INFO("bands: " << g.bandCount());
+    CHECK(g.bandCount() >= 4);  // the test must exercise cross-band contacts
+  }
+  for (int threads : {1, 2, 3, 4, 8}) {
+    GraphOptions o;
+    o.threads = threads;
+    INFO("threads " << threads);
+    CHECK(graphHash(pile, steps, o) == reference);
+  }
+  SECTION("and for any band layout") {
+    GraphOptions o;
+    o.threads = 2;
+    o.bands_per_thread = 1;
+    CHECK(graphHash(pile, steps, o) == reference);
+    o.bands_per_thread = 64;
+    o.cell_size = 2.5;
+    CHECK(graphHash(pile, steps, o) == reference);
+  }
+  SECTION("and for the frictionless, cohesionless pile with the Verlet integrator") {
+    World w = kickedPile(600, 0, 0);
+    w.integrator = IntegratorKind::Verlet;
+    CHECK(graphHash(w, 1000, GraphOptions{3}) == serialHash(w, 1000));
+  }
+}
+
+TEST_CASE("the graph leaves out what the scene does not need", "[graph][pruning]") {
+  auto names = [](double bo, double mu, bool analysis) {
+    World w = kickedPile(100, bo, mu);
+    GraphOptions o;
+    o.threads = 2;
+    o.analysis = analysis;
+    GraphStepper g(w, o);
+    return stages(g);
+  };
+  const std::set<std::string> base{"predict", "predicted", "bin", "broadphase", "narrowphase",
+                                   "force", "gather", "correct"};
+  auto with = [&](std::initializer_list<const char*> extra) {
+    std::set<std::string> s = base;
+    for (const char* e : extra) s.insert(e);
+    return s;
+  };
+  CHECK(names(0, 0, false) == base);
+  CHECK(names(1e3, 0, false) == with({"cohesion"}));
+  CHECK(names(0, 0.5, false) == with({"springs"}));
+  CHECK(names(1e3, 0.5, true) == with({"cohesion", "springs", "analysis"}));
+  CHECK(names(0, 0, true) == with({"analysis"}));
+}
+
+TEST_CASE("in-situ analysis reports the kinetic energy and contact count", "[graph]") {
+  World w = kickedPile(200, 0, 0.5);
+  GraphOptions o;
+  o.analysis = true;
+  GraphStepper g(w, o);
+  g.run(10);
+  CHECK(g.lastAnalysis().kinetic_energy == Approx(w.kineticEnergy()).epsilon(1e-12));
+  CHECK(g.lastAnalysis().contacts == g.lastStats().contacts);
+}
+
+TEST_CASE("tiling edge cases match the serial stepper", "[graph][edges]") {
+  ModelParams p;
+  p.mu = 0.5;
+  p.cohesion_force = 1e-4;
+  const std::uint32_t rod_d = 5;
+  SECTION("empty tiles, and all particles in one tile") {
+    World w;
+    w.params = p;
+    addBox(w, 100, 400);
+    const std::uint32_t rod = w.addShape(makeRod(rod_d));
+    // Two small clusters far apart: most bands in between are empty.
+    for (int k = 0; k < 10; ++k) w.addParticle(rod, Vec2(10 + 5.5 * k, 0.6), 0.0);
+    for (int k = 0; k < 10; ++k) w.addParticle(rod, Vec2(10 + 5.5 * k, 300.0), 0.0, Vec2(0, -3));
+    CHECK(graphHash(w, 1500, GraphOptions{2}) == serialHash(w, 1500));
+    World one;
+    one.params = p;
+    addBox(one, 100, 400);
+    const std::uint32_t r1 = one.addShape(makeRod(rod_d));
+    for (int k = 0; k < 10; ++k) one.addParticle(r1, Vec2(10 + 5.2 * k, 0.55), 0.02 * k);
+    GraphOptions single;
+    single.threads = 1;
+    single.bands_per_thread = 1;
+    GraphStepper probe(one, single);
+    CHECK(probe.bandCount() == 1);
+    CHECK(graphHash(one, 1500, single) == serialHash(one, 1500));
+  }
+  SECTION("particles exactly on band borders and crossing them") {
+    World w;
+    w.params = p;
+    w.params.gravity = Vec2(0, 0);
+    const std::uint32_t rod = w.addShape(makeRod(rod_d));
+    // A vertical stack of touching vertical rods crossing many band borders, squeezed together.
+    for (int k = 0; k < 12; ++k)
+      w.addParticle(rod, Vec2(0, 5.0 * k), test::kPi / 2, Vec2(0, k % 2 ? -1.0 : 1.0));
+    GraphOptions o;
+    o.threads = 2;
+    o.bands_per_thread = 32;
+    GraphStepper g(w, o);
+    REQUIRE(g.bandCount() > 3);
+    CHECK(graphHash(w, 2000, o) == serialHash(w, 2000));
+  }
+  SECTION("a particle moving across several tiles in one step") {
+    World w;
+    w.params = p;
+    w.params.gravity = Vec2(0, 0);
+    const std::uint32_t rod = w.addShape(makeRod(2));
+    for (int k = 0; k < 40; ++k) w.addParticle(rod, Vec2(0.0, 3.0 * k), 0.0);
+    // 40 widths per step downwards: over several bands of ~4 rows each, through the others.
+    w.addParticle(rod, Vec2(5.0, 110.0), 0.0, Vec2(0, -40.0 / w.params.dt));
+    GraphOptions o;
+    o.threads = 2;
+    o.bands_per_thread = 16;
+    CHECK(graphHash(w, 3, o) == serialHash(w, 3));
+  }
+  SECTION("a particle leaving the box is a clear error") {
+    World w;
+    w.params = p;
+    addBox(w, 50, 100);
+    const std::uint32_t rod = w.addShape(makeRod(rod_d));
+    w.addParticle(rod, Vec2(25, 10), 0.0);
+    w.addParticle(rod, Vec2(48, 20), test::kPi / 2, Vec2(1e6, 0));  // through the right wall
+    GraphStepper g(w, GraphOptions{2});
+    CHECK_THROWS_WITH(g.run(10), Catch::Contains("particle id 4 left the box"));
+  }
+}
