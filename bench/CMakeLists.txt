@@ -1,3 +1,8 @@
-add_executable(bench_serial_step bench_serial_step.cpp)
-target_link_libraries(bench_serial_step PRIVATE rods_core benchmark::benchmark)
-target_include_directories(bench_serial_step PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Google Benchmark programs. Settled beds are cached in the build tree (RODS_BED_CACHE overrides).
+set(RODS_BED_CACHE_DIR "${CMAKE_CURRENT_BINARY_DIR}/beds")
+foreach(b bench_step bench_kernels)
+  add_executable(${b} ${b}.cpp)
+  target_link_libraries(${b} PRIVATE rods_parallel rods_io benchmark::benchmark)
+  target_include_directories(${b} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${b} PRIVATE RODS_BED_CACHE_DIR="${RODS_BED_CACHE_DIR}")
+endforeach()

@@ -1,1 +1,3 @@
-# Scene files, HDF5/XDMF output and checkpoints (issues 4 and 5) live here; nothing yet.
+add_library(rods_io world_archive.cpp)
+target_include_directories(rods_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rods_io PUBLIC rods_core cereal::cereal)

@@ -12,6 +12,24 @@
 
 #include "step_kernels.hpp"
 
+// ThreadSanitizer cannot see the synchronisation inside the (uninstrumented) TBB library. Under
+// TSan every node therefore acquires its predecessors' tokens before its body and releases its
+// own after it: TSan then checks our data accesses against exactly the graph's edges, so a
+// missing edge shows up as a race. Compiles to nothing otherwise.
+#if defined(__SANITIZE_THREAD__)
+#define RODS_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define RODS_TSAN 1
+#endif
+#endif
+#ifdef RODS_TSAN
+#include <sanitizer/tsan_interface.h>
+#define RODS_NO_TSAN __attribute__((no_sanitize("thread")))
+#else
+#define RODS_NO_TSAN
+#endif
+
 namespace rods {
 
 namespace {
@@ -68,6 +86,9 @@ struct GraphStepper::Impl {
   std::unique_ptr<tbb::flow::broadcast_node<tbb::flow::continue_msg>> start;
   std::vector<std::unique_ptr<Node>> nodes;
   std::vector<std::string> names;
+  std::vector<std::vector<int>> preds;    // node index -> predecessor node indices (-1: start)
+  std::unique_ptr<char[]> tokens;         // one address per node (TSan annotations only)
+  char start_token = 0;
   int laid_out_for = -1;
   bool relayout_wanted = false;
 
@@ -101,10 +122,36 @@ struct GraphStepper::Impl {
   void correct(int b, const Integrator& integrator);
   void analysis(int b);
 
-  Node& add(const std::string& name, std::function<void()> body) {
+  std::vector<std::function<void()>> bodies;
+
+  // Runs node `self` (under TSan: after acquiring the start and its predecessors' tokens).
+  void runNode(int self) {
+#ifdef RODS_TSAN
+    __tsan_acquire(&start_token);  // the graph was built before the step started
+    for (int p : preds[self]) __tsan_acquire(p < 0 ? &start_token : &tokens[p]);
+#endif
+    bodies[self]();
+#ifdef RODS_TSAN
+    __tsan_release(&tokens[self]);
+#endif
+  }
+  int add(const std::string& name, std::function<void()> body) {
+    const int self = static_cast<int>(nodes.size());
     names.push_back(name);
-    nodes.push_back(std::make_unique<Node>(*graph, [body](const tbb::flow::continue_msg&) { body(); }));
-    return *nodes.back();
+    preds.emplace_back();
+    bodies.push_back(std::move(body));
+    // The wrapper is not instrumented: it only forwards to runNode, which orders itself.
+    nodes.push_back(std::make_unique<Node>(
+        *graph, [this, self](const tbb::flow::continue_msg&) RODS_NO_TSAN { runNode(self); }));
+    return self;
+  }
+  void edge(int from, int to) {
+    tbb::flow::make_edge(*nodes[from], *nodes[to]);
+    preds[to].push_back(from);
+  }
+  void edgeFromStart(int to) {
+    tbb::flow::make_edge(*start, *nodes[to]);
+    preds[to].push_back(-1);
   }
 };
 
@@ -409,56 +456,57 @@ void GraphStepper::Impl::analysis(int b) {
 
 template <class Integrator, class Tangential, bool kCohesion>
 void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
-  using tbb::flow::make_edge;
   const laws::ContactLaw<Tangential> law = laws::makeLaw<Tangential>(w.params);
   const int B = layout.band_count;
+  // Nodes first, then the graph they belong to.
   nodes.clear();
+  start.reset();
+  graph.reset();
   names.clear();
+  preds.clear();
+  bodies.clear();
   graph = std::make_unique<tbb::flow::graph>();
   start = std::make_unique<tbb::flow::broadcast_node<tbb::flow::continue_msg>>(*graph);
-  std::vector<Node*> pred(B), binn(B), bp(B), np(B), last_force(B), gat(B), cor(B);
+  std::vector<int> pred(B), binn(B), bp(B), np(B), last_force(B), gat(B), cor(B);
   auto tag = [](const char* stage, int b) { return std::string(stage) + "/" + std::to_string(b); };
-  for (int b = 0; b < B; ++b) pred[b] = &add(tag("predict", b), [this, b] { predict<Integrator>(b); });
-  Node& predicted = add("predicted", [] {});  // every predict done: particles may cross bands
-  for (int b = 0; b < B; ++b) binn[b] = &add(tag("bin", b), [this, b] { bin(b); });
-  for (int b = 0; b < B; ++b) bp[b] = &add(tag("broadphase", b), [this, b] { broadphase(b); });
-  for (int b = 0; b < B; ++b) np[b] = &add(tag("narrowphase", b), [this, b] { narrow(b); });
+  for (int b = 0; b < B; ++b) pred[b] = add(tag("predict", b), [this, b] { predict<Integrator>(b); });
+  const int predicted = add("predicted", [] {});  // every predict done: particles may cross bands
+  for (int b = 0; b < B; ++b) binn[b] = add(tag("bin", b), [this, b] { bin(b); });
+  for (int b = 0; b < B; ++b) bp[b] = add(tag("broadphase", b), [this, b] { broadphase(b); });
+  for (int b = 0; b < B; ++b) np[b] = add(tag("narrowphase", b), [this, b] { narrow(b); });
   for (int b = 0; b < B; ++b) {
-    Node* prev = np[b];
+    int prev = np[b];
     if constexpr (Tangential::enabled) {
-      Node& s = add(tag("springs", b), [this, b] { springs(b); });
-      make_edge(*prev, s);
-      prev = &s;
+      const int s = add(tag("springs", b), [this, b] { springs(b); });
+      edge(prev, s);
+      prev = s;
     }
-    Node& f = add(tag("force", b), [this, b, law] { force(b, law); });
-    make_edge(*prev, f);
-    prev = &f;
+    const int f = add(tag("force", b), [this, b, law] { force(b, law); });
+    edge(prev, f);
+    prev = f;
     if constexpr (kCohesion) {
-      Node& c = add(tag("cohesion", b), [this, b] { cohesion(b); });
-      make_edge(*prev, c);
-      prev = &c;
+      const int c = add(tag("cohesion", b), [this, b] { cohesion(b); });
+      edge(prev, c);
+      prev = c;
     }
     last_force[b] = prev;
   }
-  for (int b = 0; b < B; ++b) gat[b] = &add(tag("gather", b), [this, b] { gather(b); });
-  for (int b = 0; b < B; ++b) cor[b] = &add(tag("correct", b), [this, b, integrator] { correct(b, integrator); });
+  for (int b = 0; b < B; ++b) gat[b] = add(tag("gather", b), [this, b] { gather(b); });
+  for (int b = 0; b < B; ++b) cor[b] = add(tag("correct", b), [this, b, integrator] { correct(b, integrator); });
   for (int b = 0; b < B; ++b) {
-    make_edge(*start, *pred[b]);
-    make_edge(*pred[b], predicted);
-    make_edge(predicted, *binn[b]);
-    make_edge(*binn[b], *bp[b]);
-    if (b > 0) make_edge(*binn[b - 1], *bp[b]);  // the band below's particles reach into b
-    make_edge(*bp[b], *np[b]);
-    if (b > 0) make_edge(*binn[b - 1], *np[b]);  // slots of the band below (implied; explicit)
-    make_edge(*last_force[b], *gat[b]);
-    if (b + 1 < B) make_edge(*last_force[b + 1], *gat[b]);  // contacts above b hold b's too
-    make_edge(*gat[b], *cor[b]);
+    edgeFromStart(pred[b]);
+    edge(pred[b], predicted);
+    edge(predicted, binn[b]);
+    edge(binn[b], bp[b]);
+    if (b > 0) edge(binn[b - 1], bp[b]);  // the band below's particles reach into b
+    edge(bp[b], np[b]);
+    edge(last_force[b], gat[b]);
+    if (b + 1 < B) edge(last_force[b + 1], gat[b]);  // contacts above b hold b's too
+    edge(gat[b], cor[b]);
   }
   if (opt.analysis)
-    for (int b = 0; b < B; ++b) {
-      Node& a = add(tag("analysis", b), [this, b] { analysis(b); });
-      make_edge(*cor[b], a);
-    }
+    for (int b = 0; b < B; ++b) edge(cor[b], add(tag("analysis", b), [this, b] { analysis(b); }));
+  tokens = std::make_unique<char[]>(nodes.size());
 }
 
 void GraphStepper::Impl::buildGraphForScene() {
@@ -501,6 +549,31 @@ void GraphStepper::particlesChanged() {
 
 void GraphStepper::syncWorld() { impl_->exportContacts(); }
 
+namespace {
+template <class T>
+std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+}  // namespace
+
+std::size_t GraphStepper::memoryBytes() const {
+  const Impl& m = *impl_;
+  const ParticleStore& p = m.w.particles;
+  std::size_t total = bytes(p.id) + bytes(p.shape) + bytes(p.inv_mass) + bytes(p.inv_inertia) +
+                      bytes(p.mass) + bytes(p.fx) + bytes(p.fy) + bytes(p.tau);
+  for (int k = 0; k < kGearOrder; ++k) total += bytes(p.x[k]) + bytes(p.y[k]) + bytes(p.th[k]);
+  total += bytes(m.w.contacts) + bytes(m.w.index_of_id);
+  total += bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy) + bytes(m.geometry.boxes);
+  total += bytes(m.band_of) + bytes(m.slot_of) + bytes(m.spring_band) + bytes(m.spring_begin) +
+           bytes(m.spring_count) + bytes(m.imported_springs);
+  for (const Band& b : m.bands)
+    total += bytes(b.owned) + bytes(b.owned_next) + bytes(b.far_movers) + bytes(b.members) +
+             bytes(b.pairs) + bytes(b.contacts) + bytes(b.own_start) + bytes(b.own_ref) +
+             bytes(b.low_start) + bytes(b.low_ref) + bytes(b.springs_prev) + bytes(b.springs_next) +
+             b.finder.memoryBytes();
+  return total;
+}
+
 int GraphStepper::bandCount() const { return impl_->layout.band_count; }
 
 std::vector<std::string> GraphStepper::nodeNames() const { return impl_->names; }
@@ -510,8 +583,14 @@ void GraphStepper::step() {
   World& w = m.w;
   if (m.laid_out_for != w.particles.size()) particlesChanged();
   m.arena.execute([&] {
+#ifdef RODS_TSAN
+    __tsan_release(&m.start_token);
+#endif
     m.start->try_put(tbb::flow::continue_msg());
     m.graph->wait_for_all();
+#ifdef RODS_TSAN
+    for (std::size_t k = 0; k < m.nodes.size(); ++k) __tsan_acquire(&m.tokens[k]);
+#endif
   });
   // Serial epilogue in band order: deterministic reductions and checks.
   StepStats st;

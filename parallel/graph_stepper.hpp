@@ -58,6 +58,8 @@ class GraphStepper {
   // Names of the graph's nodes, "stage/band", in construction order.
   std::vector<std::string> nodeNames() const;
   int bandCount() const;
+  // Heap bytes held by the particle arrays, the contacts and the stepper's buffers.
+  std::size_t memoryBytes() const;
   int threads() const { return threads_; }
 
  private:

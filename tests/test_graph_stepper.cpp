@@ -185,3 +185,17 @@ TEST_CASE("tiling edge cases match the serial stepper", "[graph][edges]") {
     CHECK_THROWS_WITH(g.run(10), Catch::Contains("particle id 4 left the box"));
   }
 }
+
+TEST_CASE("short cohesive frictional pile with analysis, for the ThreadSanitizer run",
+          "[graph][tsan]") {
+  const World pile = kickedPile(200, 1e3, 0.5);
+  const std::uint64_t reference = serialHash(pile, 150);
+  for (int threads : {1, 2, 4}) {
+    GraphOptions o;
+    o.threads = threads;
+    o.analysis = true;
+    o.bands_per_thread = 4;
+    INFO("threads " << threads);
+    CHECK(graphHash(pile, 150, o) == reference);
+  }
+}

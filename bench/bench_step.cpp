@@ -1,0 +1,94 @@
+// One time step on settled dense beds: the graph stepper at 1..N threads and the serial
+// reference. Reports particle-steps per second, feature contacts per particle, candidate pairs
+// per feature contact and bytes per particle.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <thread>
+#include <tuple>
+
+#include "bed_cache.hpp"
+#include "serial_stepper.hpp"
+
+using namespace rods;
+
+namespace {
+
+const World& bed(int n, double d, double bo) {
+  static std::map<std::tuple<int, double, double>, World> cache;
+  const auto key = std::make_tuple(n, d, bo);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, bench::settledBed(n, d, bo)).first;
+  return it->second;
+}
+
+template <class Stepper>
+void report(benchmark::State& state, const World& w, const Stepper& s, std::uint64_t steps,
+            std::uint64_t contacts, std::uint64_t candidates, double bytes) {
+  const int mobile = w.particles.mobileCount();
+  state.SetItemsProcessed(static_cast<int64_t>(steps) * mobile);
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(double(steps) * mobile, benchmark::Counter::kIsRate);
+  state.counters["contacts_per_particle"] = double(contacts) / double(steps) / mobile;
+  state.counters["candidates_per_contact"] = double(candidates) / double(std::max<std::uint64_t>(contacts, 1));
+  state.counters["bytes_per_particle"] = bytes / mobile;
+  (void)s;
+}
+
+void BM_GraphStep(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double d = static_cast<double>(state.range(1));
+  const double bo = static_cast<double>(state.range(2));
+  World w = bed(n, d, bo);
+  GraphOptions o;
+  o.threads = static_cast<int>(state.range(3));
+  GraphStepper stepper(w, o);
+  stepper.step();  // warm up the buffers
+  std::uint64_t contacts = 0, candidates = 0, steps = 0;
+  for (auto _ : state) {
+    stepper.step();
+    contacts += stepper.lastStats().contacts;
+    candidates += stepper.lastStats().candidate_pairs;
+    ++steps;
+  }
+  state.counters["bands"] = stepper.bandCount();
+  report(state, w, stepper, steps, contacts, candidates, double(stepper.memoryBytes()));
+}
+
+void BM_SerialStep(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double d = static_cast<double>(state.range(1));
+  const double bo = static_cast<double>(state.range(2));
+  World w = bed(n, d, bo);
+  SerialStepper stepper(w);
+  stepper.step();
+  std::uint64_t contacts = 0, candidates = 0, steps = 0;
+  for (auto _ : state) {
+    stepper.step();
+    contacts += stepper.lastStats().contacts;
+    candidates += stepper.lastStats().candidate_pairs;
+    ++steps;
+  }
+  report(state, w, stepper, steps, contacts, candidates, 0.0);
+}
+
+void graphArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"n", "d", "Bo", "threads"});
+  const int max_threads = static_cast<int>(std::thread::hardware_concurrency());
+  for (int n : {1500, 6000, 24000})
+    for (int d : {2, 5, 10})
+      for (int bo : {0, 10000})
+        for (int t = 1; t <= max_threads; t *= 2) b->Args({n, d, bo, t});
+}
+
+}  // namespace
+
+BENCHMARK(BM_GraphStep)->Apply(graphArgs)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(BM_SerialStep)
+    ->ArgNames({"n", "d", "Bo"})
+    ->Args({6000, 5, 0})
+    ->Args({6000, 5, 10000})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+
+BENCHMARK_MAIN();

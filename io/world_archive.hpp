@@ -1,0 +1,55 @@
+#pragma once
+// cereal serialization of the whole World (the object graph of a checkpoint), and a compact
+// binary file form used for cached benchmark beds.
+#include <cereal/archives/binary.hpp>
+#include <cereal/types/array.hpp>
+#include <cereal/types/common.hpp>
+#include <cereal/types/string.hpp>
+#include <cereal/types/vector.hpp>
+#include <string>
+
+#include "world.hpp"
+
+// Eigen's vector lives in namespace Eigen; cereal finds it here.
+namespace cereal {
+template <class Archive>
+void serialize(Archive& ar, rods::Vec2& v) {
+  ar(v.x(), v.y());
+}
+}  // namespace cereal
+
+namespace rods {
+
+template <class Archive>
+void serialize(Archive& ar, ModelParams& p) {
+  ar(p.gravity, p.k_n, p.k_t, p.gamma_n, p.gamma_t, p.mu, p.cohesion_force, p.cohesion_range,
+     p.density, p.dt);
+}
+
+template <class Archive>
+void serialize(Archive& ar, Shape& s) {
+  ar(s.vertices, s.radius);
+}
+
+template <class Archive>
+void serialize(Archive& ar, ParticleStore& p) {
+  ar(p.id, p.shape, p.inv_mass, p.inv_inertia, p.mass, p.x, p.y, p.th, p.first_mobile);
+  p.resizeForces();
+}
+
+template <class Archive>
+void serialize(Archive& ar, Contact& c) {
+  ar(c.key, c.a, c.b, c.nx, c.ny, c.px, c.py, c.delta, c.xi_x, c.xi_y, c.fx, c.fy, c.tau_a, c.tau_b);
+}
+
+template <class Archive>
+void serialize(Archive& ar, World& w) {
+  ar(w.params, w.integrator, w.gear_c0, w.shapes, w.particles, w.index_of_id, w.contacts, w.step,
+     w.time);
+}
+
+// Whole-world binary files (no checksum: for caches; checkpoints add their own envelope).
+void saveWorldBinary(const World& w, const std::string& path);
+World loadWorldBinary(const std::string& path);
+
+}  // namespace rods
