@@ -30,8 +30,8 @@ void BM_RodRodNarrowphase(benchmark::State& state) {
   std::uint64_t found = 0;
   for (auto _ : state) {
     for (int k = 0; k < pairs; ++k) {
-      const WorldShape a{&vx[4 * k], &vy[4 * k], 2, 1, 0.5};
-      const WorldShape b{&vx[4 * k + 2], &vy[4 * k + 2], 2, 1, 0.5};
+      const WorldShape a{&vx[4 * k], &vy[4 * k], 2, 1, 0.5, 1.0 / 16.0};
+      const WorldShape b{&vx[4 * k + 2], &vy[4 * k + 2], 2, 1, 0.5, 1.0 / 16.0};
       forEachFeatureContact(a, b, 1e-4, [&](int, int, int, const VertexEdgeHit& h) {
         found += h.delta > 0;
       });

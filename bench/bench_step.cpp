@@ -42,6 +42,7 @@ void BM_GraphStep(benchmark::State& state) {
   World w = bed(n, d, bo);
   GraphOptions o;
   o.threads = static_cast<int>(state.range(3));
+  if (const char* c = std::getenv("RODS_BENCH_CELL")) o.cell_size = std::atof(c);  // experiments
   GraphStepper stepper(w, o);
   stepper.step();  // warm up the buffers
   std::uint64_t contacts = 0, candidates = 0, steps = 0;

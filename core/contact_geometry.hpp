@@ -16,6 +16,7 @@ struct WorldShape {
   int vertex_count;
   int edge_count;
   double radius;
+  double inv_edge2;  // 1/|e|^2 when all edges have the same length (rods), else 0
 };
 
 struct VertexEdgeHit {
@@ -24,12 +25,11 @@ struct VertexEdgeHit {
   Vec2 point;    // contact point on the radical line of the two disks
 };
 
-// Tests vertex V (sweep radius r_v) against the edge X0 + t e (sweep radius r_e).
-// Returns true when the gap -delta is <= range.
-inline bool vertexEdge(const Vec2& v, const Vec2& x0, const Vec2& e, double r_v, double r_e,
-                       double range, VertexEdgeHit& hit) {
-  const double e2 = e.squaredNorm();
-  const double t = e2 > 0.0 ? std::clamp((v - x0).dot(e) / e2, 0.0, 1.0) : 0.0;
+// Tests vertex V (sweep radius r_v) against the edge X0 + t e (sweep radius r_e); inv_e2 is
+// 1/|e|^2 (0 for a point). Returns true when the gap -delta is <= range.
+inline bool vertexEdge(const Vec2& v, const Vec2& x0, const Vec2& e, double inv_e2, double r_v,
+                       double r_e, double range, VertexEdgeHit& hit) {
+  const double t = std::clamp((v - x0).dot(e) * inv_e2, 0.0, 1.0);
   const Vec2 d = x0 + t * e - v;
   const double dist2 = d.squaredNorm();
   const double reach = r_v + r_e + range;
@@ -37,13 +37,21 @@ inline bool vertexEdge(const Vec2& v, const Vec2& x0, const Vec2& e, double r_v,
   const double dist = std::sqrt(dist2);
   hit.delta = r_v + r_e - dist;
   if (dist > 0.0) {
-    hit.normal = d / dist;
+    const double inv_dist = 1.0 / dist;
+    hit.normal = d * inv_dist;
+    hit.point = v + hit.normal * ((r_v * r_v - r_e * r_e + dist2) * 0.5 * inv_dist);
   } else {
     // Vertex exactly on the core: no direction is defined; pick the edge normal (or x for points).
-    hit.normal = e2 > 0.0 ? Vec2(perp(e) / std::sqrt(e2)) : Vec2(1.0, 0.0);
+    hit.normal = inv_e2 > 0.0 ? Vec2(perp(e) * std::sqrt(inv_e2)) : Vec2(1.0, 0.0);
+    hit.point = v + hit.normal * r_v;
   }
-  hit.point = v + hit.normal * (dist > 0.0 ? (r_v * r_v - r_e * r_e + dist2) / (2.0 * dist) : r_v);
   return true;
+}
+
+inline bool vertexEdge(const Vec2& v, const Vec2& x0, const Vec2& e, double r_v, double r_e,
+                       double range, VertexEdgeHit& hit) {
+  const double e2 = e.squaredNorm();
+  return vertexEdge(v, x0, e, e2 > 0.0 ? 1.0 / e2 : 0.0, r_v, r_e, range, hit);
 }
 
 // Calls emit(owner, vertex, edge, hit) for every feature contact of the pair, in key order
@@ -60,7 +68,8 @@ inline void forEachFeatureContact(const WorldShape& a, const WorldShape& b, doub
         const int k1 = (k + 1 == q.vertex_count) ? 0 : k + 1;
         const Vec2 x0(q.vx[k], q.vy[k]);
         const Vec2 e(q.vx[k1] - q.vx[k], q.vy[k1] - q.vy[k]);
-        if (vertexEdge(v, x0, e, p.radius, q.radius, range, hit)) emit(owner, i, k, hit);
+        const double inv_e2 = q.inv_edge2 > 0.0 ? q.inv_edge2 : 1.0 / e.squaredNorm();
+        if (vertexEdge(v, x0, e, inv_e2, p.radius, q.radius, range, hit)) emit(owner, i, k, hit);
       }
     }
   };

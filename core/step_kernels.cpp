@@ -13,6 +13,12 @@ void WorldGeometry::layout(const World& w) {
   offset[0] = 0;
   for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + w.shapes[p.shape[i]].vertexCount();
   vx.resize(offset[n]);
+  shape_info.clear();
+  for (const Shape& s : w.shapes) {
+    double inv_e2 = 0.0;
+    if (s.vertexCount() == 2) inv_e2 = 1.0 / (s.vertices[1] - s.vertices[0]).squaredNorm();
+    shape_info.push_back({s.vertexCount(), s.edgeCount(), s.radius, inv_e2});
+  }
   vy.resize(offset[n]);
   boxes.resize(n);
 }

@@ -20,10 +20,17 @@ struct WorldGeometry {
 
   // Sizes the buffers for the particles' shapes (call when particles were added).
   void layout(const World& w);
+  // Per shape: vertex and edge counts, radius, 1/|e|^2 for rods (filled by layout()).
+  struct ShapeInfo {
+    int vertex_count, edge_count;
+    double radius, inv_edge2;
+  };
+  std::vector<ShapeInfo> shape_info;
+
   WorldShape shapeOf(const World& w, int i) const {
-    const Shape& s = w.shapes[w.particles.shape[i]];
+    const ShapeInfo& s = shape_info[w.particles.shape[i]];
     const int o = offset[i];
-    return WorldShape{vx.data() + o, vy.data() + o, s.vertexCount(), s.edgeCount(), s.radius};
+    return WorldShape{vx.data() + o, vy.data() + o, s.vertex_count, s.edge_count, s.radius, s.inv_edge2};
   }
 };
 

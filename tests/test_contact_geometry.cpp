@@ -22,7 +22,7 @@ struct Posed {
     }
   }
   WorldShape view() const {
-    return WorldShape{vx.data(), vy.data(), shape.vertexCount(), shape.edgeCount(), shape.radius};
+    return WorldShape{vx.data(), vy.data(), shape.vertexCount(), shape.edgeCount(), shape.radius, 0.0};
   }
 };
 
