@@ -1,2 +1,6 @@
+add_library(rods_app deposition_run.cpp)
+target_include_directories(rods_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rods_app PUBLIC rods_parallel rods_io)
+
 add_executable(rods rods.cpp)
-target_link_libraries(rods PRIVATE rods_core CLI11::CLI11)
+target_link_libraries(rods PRIVATE rods_app CLI11::CLI11)

@@ -92,4 +92,18 @@ inline bool segmentsCross(const Vec2& p0, const Vec2& p1, const Vec2& q0, const 
   return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
+// Distance between two segments (zero when they cross): rods overlap when it is below the sum of
+// their radii. Used for placement, not on the hot path.
+inline double coreDistance(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q1) {
+  if (segmentsCross(p0, p1, q0, q1)) return 0.0;
+  auto pointSegment = [](const Vec2& v, const Vec2& a, const Vec2& b) {
+    const Vec2 e = b - a;
+    const double e2 = e.squaredNorm();
+    const double t = e2 > 0 ? std::clamp((v - a).dot(e) / e2, 0.0, 1.0) : 0.0;
+    return (a + t * e - v).norm();
+  };
+  return std::min(std::min(pointSegment(p0, q0, q1), pointSegment(p1, q0, q1)),
+                  std::min(pointSegment(q0, p0, p1), pointSegment(q1, p0, p1)));
+}
+
 }  // namespace rods

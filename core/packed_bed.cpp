@@ -14,19 +14,6 @@ namespace rods {
 
 namespace {
 
-// Distance between two segments (zero when they cross).
-double segmentDistance(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q1) {
-  if (segmentsCross(p0, p1, q0, q1)) return 0.0;
-  auto pointSegment = [](const Vec2& v, const Vec2& a, const Vec2& b) {
-    const Vec2 e = b - a;
-    const double e2 = e.squaredNorm();
-    const double t = e2 > 0 ? std::clamp((v - a).dot(e) / e2, 0.0, 1.0) : 0.0;
-    return (a + t * e - v).norm();
-  };
-  return std::min(std::min(pointSegment(p0, q0, q1), pointSegment(p1, q0, q1)),
-                  std::min(pointSegment(q0, p0, p1), pointSegment(q1, p0, p1)));
-}
-
 struct Placed {
   Vec2 p0, p1;
 };
@@ -64,7 +51,7 @@ World makePackedBed(const PackedBedSpec& spec, const ModelParams& params) {
       // Only the last two rows can be under this rod.
       const size_t from = placed.size() > size_t(2 * per_row + 2) ? placed.size() - 2 * per_row - 2 : 0;
       for (size_t j = from; j < placed.size(); ++j)
-        if (segmentDistance(q0, q1, placed[j].p0, placed[j].p1) < 1.0) return true;
+        if (coreDistance(q0, q1, placed[j].p0, placed[j].p1) < 1.0) return true;
       return false;
     };
     double lo = 0.5 + std::abs(u.y());

@@ -31,6 +31,7 @@ void ParticleStore::resizeForces() {
   fx.resize(id.size(), 0.0);
   fy.resize(id.size(), 0.0);
   tau.resize(id.size(), 0.0);
+  contact_count.resize(id.size(), 0);
 }
 
 }  // namespace rods

@@ -22,8 +22,9 @@ struct ParticleStore {
   std::vector<double> mass;         // finite also for walls (unused there)
   // Gear values per degree of freedom, scaled by powers of dt.
   GearColumns x, y, th;
-  // Force and torque accumulators of the current step.
+  // Force and torque accumulators of the current step, and its feature contacts per particle.
   std::vector<double> fx, fy, tau;
+  std::vector<std::uint16_t> contact_count;  // saturates at 65535
   int first_mobile = 0;  // particles [0, first_mobile) are fixed
 
   int size() const { return static_cast<int>(id.size()); }

@@ -100,8 +100,11 @@ void gatherForces(ParticleStore& p, const Contact* contacts, std::size_t count) 
   std::fill(p.fx.begin(), p.fx.end(), 0.0);
   std::fill(p.fy.begin(), p.fy.end(), 0.0);
   std::fill(p.tau.begin(), p.tau.end(), 0.0);
+  std::fill(p.contact_count.begin(), p.contact_count.end(), 0);
   for (std::size_t k = 0; k < count; ++k) {
     const Contact& c = contacts[k];
+    if (p.contact_count[c.a] < 65535) ++p.contact_count[c.a];
+    if (p.contact_count[c.b] < 65535) ++p.contact_count[c.b];
     p.fx[c.a] += c.fx;
     p.fy[c.a] += c.fy;
     p.tau[c.a] += c.tau_a;

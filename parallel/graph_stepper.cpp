@@ -420,6 +420,9 @@ void GraphStepper::Impl::gather(int b) {
     p.fx[i] = fx;
     p.fy[i] = fy;
     p.tau[i] = tau;
+    const std::size_t touching = (u_end - band.own_ref.data() - band.own_start[s]) +
+                                 (above ? (v_end - above->low_ref.data() - above->low_start[s]) : 0);
+    p.contact_count[i] = static_cast<std::uint16_t>(std::min<std::size_t>(touching, 65535));
     if (friction) {
       spring_band[i] = b;
       spring_begin[i] = spring_start;

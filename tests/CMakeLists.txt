@@ -7,6 +7,7 @@ target_link_libraries(rods_test_main PUBLIC Catch2::Catch2)
 set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase test_collisions
     test_static_contacts test_dynamics)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
+set(RODS_APP_TESTS test_scene_config test_deposition)
 foreach(t ${RODS_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE rods_core rods_test_main)
@@ -17,3 +18,17 @@ foreach(t ${RODS_PARALLEL_TESTS})
   target_link_libraries(${t} PRIVATE rods_parallel rods_test_main)
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
+
+add_executable(test_picture_xdmf test_picture_xdmf.cpp)
+target_link_libraries(test_picture_xdmf PRIVATE rods_io rods_test_main)
+add_test(NAME test_picture_xdmf COMMAND test_picture_xdmf)
+foreach(t ${RODS_APP_TESTS})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE rods_app rods_test_main)
+  add_test(NAME ${t} COMMAND ${t})
+endforeach()
+
+# The program end to end, and its run file read back with h5py (Debian's python3-h5py).
+add_test(NAME rods_cli_tiny_run
+         COMMAND ${CMAKE_COMMAND} -DRODS=$<TARGET_FILE:rods> -DSRC=${CMAKE_SOURCE_DIR}
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-run -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)

@@ -1,0 +1,40 @@
+#pragma once
+// The paper's deposition protocol as a run: build the box from a scene, feed rods slowly at the
+// top, relax until the kinetic energy has fallen the requested number of decades (or the time
+// cap), writing the HDF5 run file, its XDMF index and a picture of the final packing.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "scene_config.hpp"
+#include "world.hpp"
+
+namespace rods {
+
+struct DepositionOptions {
+  std::string out_dir = "out";
+  int threads = -1;          // < 0: the scene's run.threads
+  bool quiet = false;        // no progress lines
+};
+
+struct DepositionResult {
+  std::string stop_reason;
+  std::uint64_t steps = 0;
+  double sim_time = 0, wall_seconds = 0;
+  int inserted = 0;
+  double kinetic_energy_per_particle = 0;
+  double area_fraction = 0;  // of the bulk, see docs/output.md
+  std::string run_file, xdmf_file, picture_file;
+};
+
+// Builds the world of a scene: box walls, rod shape, model parameters (no particles yet).
+World worldForScene(const SceneConfig& scene);
+
+// Runs a deposition; throws ConfigError for a bad output folder before any work.
+DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions& options);
+
+// Area fraction of the bulk: rods whose centre lies between 0.2 and 0.8 of the deposit height
+// and more than one rod length from the side walls, over that region's area.
+double bulkAreaFraction(const World& w, double box_width);
+
+}  // namespace rods

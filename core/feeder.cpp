@@ -1,0 +1,88 @@
+#include "feeder.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "contact_geometry.hpp"
+
+namespace rods {
+
+Feeder::Feeder(const FeedSpec& spec, std::uint32_t rod_shape)
+    : spec_(spec), shape_(rod_shape), rng_(spec.seed) {}
+
+double Feeder::depositTop(const World& w) const {
+  constexpr double kDense = 0.3;
+  // The top of the highest slab (one rod length thick) in which the rods that touch something fill
+  // at least 30 % of the area: freshly inserted rods (not touching) and rods flying above the
+  // deposit (rarely touching, sparse) do not lift the insertion line.
+  const ParticleStore& p = w.particles;
+  const double slab = std::max(1.0, spec_.aspect_ratio);
+  std::vector<double> area;
+  for (int i = p.first_mobile; i < p.size(); ++i) {
+    const double y = p.y[0][i];
+    if (!(y >= 0.0) || p.contact_count[i] == 0) continue;
+    const std::size_t k = static_cast<std::size_t>(y / slab);
+    if (k >= area.size()) area.resize(k + 1, 0.0);
+    area[k] += areaMoments(w.shapes[p.shape[i]]).area;
+  }
+  for (std::size_t k = area.size(); k-- > 0;)
+    if (area[k] >= kDense * slab * spec_.box_width) return (k + 1) * slab;
+  return 0.0;
+}
+
+double Feeder::insertionHeight(const World& w) const {
+  const double d = spec_.aspect_ratio;
+  if (spec_.mode == FeedMode::FixedHeight)
+    return spec_.insert_height > 0 ? spec_.insert_height : spec_.box_height - d;
+  return std::min(depositTop(w) + spec_.drop_height * d + 0.5 * d, spec_.box_height - 0.5 * d);
+}
+
+bool Feeder::fits(const World& w, const Vec2& p0, const Vec2& p1) const {
+  const ParticleStore& p = w.particles;
+  const Vec2 mid = 0.5 * (p0 + p1);
+  const double half = 0.5 * (p1 - p0).norm();
+  for (int i = p.first_mobile; i < p.size(); ++i) {
+    const Shape& s = w.shapes[p.shape[i]];
+    const Vec2 c = p.position(i);
+    const double other_half = s.boundingRadius() - s.radius;
+    if ((c - mid).norm() > half + other_half + 0.5 + s.radius + 0.05) continue;
+    const double a = p.th[0][i];
+    const Vec2 u(std::cos(a), std::sin(a));
+    const Vec2 q0 = s.vertexCount() == 2 ? Vec2(c + s.vertices[0].x() * u) : c;
+    const Vec2 q1 = s.vertexCount() == 2 ? Vec2(c + s.vertices[1].x() * u) : c;
+    if (coreDistance(p0, p1, q0, q1) < 0.5 + s.radius + 0.05) return false;  // 5 % of w to spare
+  }
+  return true;
+}
+
+int Feeder::feed(World& w, double t) {
+  const double d = spec_.aspect_ratio;
+  const double half = 0.5 * (d - 1.0);
+  const int due = std::min(spec_.count, static_cast<int>(std::floor(t * spec_.rate)) + 1);
+  int added = 0;
+  while (inserted_ < due) {
+    const double base = insertionHeight(w);
+    bool placed = false;
+    for (int attempt = 0; attempt < 20 && !placed; ++attempt) {
+      // Every draw is taken in the same order whatever happens, so the run is reproducible.
+      const double x = rng_.uniform(0.5 * d + 0.05, spec_.box_width - 0.5 * d - 0.05);
+      // Spread over one rod length above the line, so that a fast feed does not crowd one height.
+      const double y = std::min(base + rng_.uniform(0.0, d), spec_.box_height - 0.5 * d);
+      const double angle = rng_.uniform(0.0, std::numbers::pi);
+      const double dir = rng_.uniform(0.0, 2.0 * std::numbers::pi);
+      const double speed = spec_.max_speed * rng_.uniform();
+      const double spin = rng_.uniform(-spec_.max_spin, spec_.max_spin);
+      const Vec2 c(x, y), u(std::cos(angle) * half, std::sin(angle) * half);
+      if (!fits(w, c - u, c + u)) continue;
+      w.addParticle(shape_, c, angle, speed * Vec2(std::cos(dir), std::sin(dir)), spin);
+      placed = true;
+    }
+    if (!placed) break;
+    ++inserted_;
+    ++added;
+  }
+  return added;
+}
+
+}  // namespace rods

@@ -1,0 +1,54 @@
+#pragma once
+// The slow feed of a deposition: rods enter at the top with random orientation, velocity and
+// spin, at a fixed rate, never overlapping anything. The insertion line is either a fixed height
+// or a fixed drop height above the current deposit (the impact speed depends on it: with a fixed
+// line, late rods hit the deposit slower than early ones).
+#include <cstdint>
+
+#include "random.hpp"
+#include "world.hpp"
+
+namespace rods {
+
+enum class FeedMode { DropHeight, FixedHeight };
+
+struct FeedSpec {
+  int count = 300;
+  double aspect_ratio = 5.0;
+  double box_width = 100.0;
+  double box_height = 1000.0;   // top of the walls
+  FeedMode mode = FeedMode::DropHeight;
+  double drop_height = 2.0;     // DropHeight: in rod lengths above the deposit top
+  double insert_height = 0.0;   // FixedHeight: centre height; 0: box top minus a rod length
+  double rate = 200.0;          // rods per simulated second
+  double max_speed = 0.5;
+  double max_spin = 2.0;
+  std::uint64_t seed = 1;
+};
+
+class Feeder {
+ public:
+  Feeder(const FeedSpec& spec, std::uint32_t rod_shape);
+  // Inserts every rod due by time t (the k-th is due at k / rate) that finds a free spot; a rod
+  // that does not (20 tries) waits for the next call. Returns how many were inserted.
+  int feed(World& w, double t);
+  int inserted() const { return inserted_; }
+  bool done() const { return inserted_ >= spec_.count; }
+  // Lowest centre height of the next insertion (rods go up to one rod length above it).
+  double insertionHeight(const World& w) const;
+  // Top of the deposit: of the highest one-rod-length slab at least 30 % filled by rods that touch
+  // something (0 when empty).
+  double depositTop(const World& w) const;
+  const FeedSpec& spec() const { return spec_; }
+  Random& random() { return rng_; }
+  void restore(int inserted) { inserted_ = inserted; }
+
+ private:
+  bool fits(const World& w, const Vec2& p0, const Vec2& p1) const;
+  FeedSpec spec_;
+  std::uint32_t shape_;
+  Random rng_;
+  int inserted_ = 0;
+};
+
+}  // namespace rods

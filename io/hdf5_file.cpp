@@ -1,0 +1,233 @@
+#include "hdf5_file.hpp"
+
+#include <stdexcept>
+
+namespace rods::h5 {
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+  if (this != &o) {
+    reset();
+    id_ = o.id_;
+    close_ = o.close_;
+    o.id_ = -1;
+  }
+  return *this;
+}
+
+void Handle::reset() {
+  if (id_ >= 0 && close_) close_(id_);
+  id_ = -1;
+}
+
+namespace {
+// HDF5 prints its error stack to stderr by default; we report errors ourselves.
+struct QuietErrors {
+  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const QuietErrors quiet_errors;
+}  // namespace
+
+File::File(const std::string& path, Mode mode) : path_(path) {
+  hid_t id = -1;
+  if (mode == Create) id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  else id = H5Fopen(path.c_str(), mode == ReadWrite ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) fail(mode == Create ? "cannot create" : "cannot open (missing or not HDF5)", "");
+  file_ = Handle(id, H5Fclose);
+}
+
+void File::fail(const std::string& what, const std::string& object) const {
+  throw std::runtime_error("HDF5 file '" + path_ + "': " + what + (object.empty() ? "" : " '" + object + "'"));
+}
+
+void File::flush() {
+  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail("flush failed", "");
+}
+
+bool File::exists(const std::string& p) const {
+  if (p == "/") return true;
+  // Check each prefix: H5Lexists fails on a missing intermediate group.
+  std::size_t pos = 0;
+  while ((pos = p.find('/', pos + 1)) != std::string::npos)
+    if (H5Lexists(file_.get(), p.substr(0, pos).c_str(), H5P_DEFAULT) <= 0) return false;
+  return H5Lexists(file_.get(), p.c_str(), H5P_DEFAULT) > 0;
+}
+
+void File::createGroup(const std::string& g) {
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  Handle grp(H5Gcreate2(file_.get(), g.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!grp.valid()) fail("cannot create group", g);
+}
+
+namespace {
+Handle openObject(hid_t file, const std::string& p) {
+  return Handle(H5Oopen(file, p.c_str(), H5P_DEFAULT), H5Oclose);
+}
+}  // namespace
+
+void File::setAttribute(const std::string& obj, const std::string& name, double v) {
+  Handle o = openObject(file_.get(), obj);
+  if (!o.valid()) fail("no object", obj);
+  if (H5Aexists(o.get(), name.c_str()) > 0) H5Adelete(o.get(), name.c_str());
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle a(H5Acreate2(o.get(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail("cannot write attribute " + name, obj);
+}
+
+void File::setAttribute(const std::string& obj, const std::string& name, std::int64_t v) {
+  Handle o = openObject(file_.get(), obj);
+  if (!o.valid()) fail("no object", obj);
+  if (H5Aexists(o.get(), name.c_str()) > 0) H5Adelete(o.get(), name.c_str());
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle a(H5Acreate2(o.get(), name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_INT64, &v) < 0) fail("cannot write attribute " + name, obj);
+}
+
+void File::setAttribute(const std::string& obj, const std::string& name, const std::string& v) {
+  Handle o = openObject(file_.get(), obj);
+  if (!o.valid()) fail("no object", obj);
+  if (H5Aexists(o.get(), name.c_str()) > 0) H5Adelete(o.get(), name.c_str());
+  // Variable-length UTF-8, so that h5py reads a str (not bytes).
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_UTF8);
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle a(H5Acreate2(o.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  const char* data = v.c_str();
+  if (!a.valid() || H5Awrite(a.get(), type.get(), &data) < 0) fail("cannot write attribute " + name, obj);
+}
+
+double File::attributeReal(const std::string& obj, const std::string& name) const {
+  double v = 0;
+  Handle a(H5Aopen_by_name(file_.get(), obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid() || H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail("no attribute " + name, obj);
+  return v;
+}
+
+std::int64_t File::attributeInt(const std::string& obj, const std::string& name) const {
+  std::int64_t v = 0;
+  Handle a(H5Aopen_by_name(file_.get(), obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid() || H5Aread(a.get(), H5T_NATIVE_INT64, &v) < 0) fail("no attribute " + name, obj);
+  return v;
+}
+
+std::string File::attributeText(const std::string& obj, const std::string& name) const {
+  Handle a(H5Aopen_by_name(file_.get(), obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid()) fail("no attribute " + name, obj);
+  Handle type(H5Aget_type(a.get()), H5Tclose);
+  if (H5Tis_variable_str(type.get()) > 0) {
+    char* data = nullptr;
+    Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+    if (H5Aread(a.get(), mem.get(), &data) < 0 || !data) fail("cannot read attribute " + name, obj);
+    std::string s(data);
+    H5free_memory(data);
+    return s;
+  }
+  std::string s(H5Tget_size(type.get()), '\0');
+  if (H5Aread(a.get(), type.get(), s.data()) < 0) fail("cannot read attribute " + name, obj);
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+void File::writeTyped(const std::string& p, hid_t mem_type, hid_t file_type, const void* data,
+                      std::size_t rows, std::size_t cols) {
+  const int rank = cols == 1 ? 1 : 2;
+  const hsize_t dims[2] = {rows, cols};
+  Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  if (rows > 0) {
+    const hsize_t chunk[2] = {std::min<hsize_t>(rows, 65536), cols};
+    H5Pset_chunk(dcpl.get(), rank, chunk);
+    H5Pset_shuffle(dcpl.get());
+    H5Pset_deflate(dcpl.get(), 4);
+  }
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  if (exists(p)) H5Ldelete(file_.get(), p.c_str(), H5P_DEFAULT);
+  Handle ds(H5Dcreate2(file_.get(), p.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) fail("cannot create dataset", p);
+  if (rows > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    fail("cannot write dataset", p);
+}
+
+void File::writeReal(const std::string& p, const std::vector<double>& d, std::size_t cols) {
+  writeTyped(p, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, d.data(), d.size() / cols, cols);
+}
+void File::writeUInt32(const std::string& p, const std::vector<std::uint32_t>& d) {
+  writeTyped(p, H5T_NATIVE_UINT32, H5T_STD_U32LE, d.data(), d.size(), 1);
+}
+void File::writeUInt64(const std::string& p, const std::vector<std::uint64_t>& d) {
+  writeTyped(p, H5T_NATIVE_UINT64, H5T_STD_U64LE, d.data(), d.size(), 1);
+}
+
+namespace {
+template <class T>
+std::vector<T> readAll(hid_t file, const std::string& p, hid_t mem_type, const File& f) {
+  Handle ds(H5Dopen2(file, p.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) throw std::runtime_error("HDF5 file '" + f.path() + "': no dataset '" + p + "'");
+  Handle space(H5Dget_space(ds.get()), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  std::vector<T> out(static_cast<std::size_t>(n));
+  if (n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw std::runtime_error("HDF5 file '" + f.path() + "': cannot read '" + p + "'");
+  return out;
+}
+}  // namespace
+
+std::vector<double> File::readReal(const std::string& p) const {
+  return readAll<double>(file_.get(), p, H5T_NATIVE_DOUBLE, *this);
+}
+std::vector<std::uint64_t> File::readUInt64(const std::string& p) const {
+  return readAll<std::uint64_t>(file_.get(), p, H5T_NATIVE_UINT64, *this);
+}
+
+void File::appendReal(const std::string& p, double v) {
+  if (!exists(p)) {
+    const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {1024};
+    Handle space(H5Screate_simple(1, dims, maxdims), H5Sclose);
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_chunk(dcpl.get(), 1, chunk);
+    H5Pset_deflate(dcpl.get(), 4);
+    Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+    H5Pset_create_intermediate_group(lcpl.get(), 1);
+    Handle ds(H5Dcreate2(file_.get(), p.c_str(), H5T_IEEE_F64LE, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT), H5Dclose);
+    if (!ds.valid()) fail("cannot create series", p);
+  }
+  Handle ds(H5Dopen2(file_.get(), p.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) fail("cannot open series", p);
+  Handle space(H5Dget_space(ds.get()), H5Sclose);
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.get(), &n, nullptr);
+  const hsize_t new_size[1] = {n + 1};
+  if (H5Dset_extent(ds.get(), new_size) < 0) fail("cannot extend series", p);
+  Handle fspace(H5Dget_space(ds.get()), H5Sclose);
+  const hsize_t start[1] = {n}, count[1] = {1};
+  H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+  Handle mspace(H5Screate_simple(1, count, nullptr), H5Sclose);
+  if (H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, &v) < 0)
+    fail("cannot append to series", p);
+}
+
+std::size_t File::length(const std::string& p) const {
+  Handle ds(H5Dopen2(file_.get(), p.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) fail("no dataset", p);
+  Handle space(H5Dget_space(ds.get()), H5Sclose);
+  return static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get()));
+}
+
+std::vector<std::string> File::children(const std::string& g) const {
+  std::vector<std::string> names;
+  Handle grp(H5Gopen2(file_.get(), g.c_str(), H5P_DEFAULT), H5Gclose);
+  if (!grp.valid()) fail("no group", g);
+  H5Literate(grp.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+              [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+                static_cast<std::vector<std::string>*>(out)->push_back(name);
+                return 0;
+              },
+              &names);
+  return names;
+}
+
+}  // namespace rods::h5

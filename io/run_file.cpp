@@ -1,0 +1,123 @@
+#include "run_file.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+#include "feature_key.hpp"
+
+namespace rods {
+
+RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path, h5::File::Create) {
+  file_.setAttribute("/", "program", std::string("rods"));
+  file_.setAttribute("/", "version", std::string(kRodsVersion));
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  file_.setAttribute("/", "created", std::string(stamp));
+  file_.setAttribute("/", "scene_toml", scene.toToml());
+  file_.createGroup("/scene");
+  for (const auto& [key, value] : scene.values()) {
+    if (const auto* i = std::get_if<std::int64_t>(&value)) file_.setAttribute("/scene", key, *i);
+    else if (const auto* d = std::get_if<double>(&value)) file_.setAttribute("/scene", key, *d);
+    else if (const auto* b = std::get_if<bool>(&value)) file_.setAttribute("/scene", key, std::int64_t(*b));
+    else file_.setAttribute("/scene", key, std::get<std::string>(value));
+  }
+  file_.createGroup("/snapshots");
+  file_.createGroup("/series");
+  file_.flush();
+}
+
+void RunFile::writeParticles(const World& w, const std::string& g) {
+  const ParticleStore& p = w.particles;
+  const double dt = w.params.dt;
+  const int m0 = p.first_mobile, n = p.mobileCount();
+  std::vector<double> pos(2 * n), vel(2 * n), theta(n), omega(n), aspect(n);
+  std::vector<std::uint32_t> ids(n);
+  for (int k = 0; k < n; ++k) {
+    const int i = m0 + k;
+    pos[2 * k] = p.x[0][i];
+    pos[2 * k + 1] = p.y[0][i];
+    vel[2 * k] = p.x[1][i] / dt;
+    vel[2 * k + 1] = p.y[1][i] / dt;
+    theta[k] = p.th[0][i];
+    omega[k] = p.th[1][i] / dt;
+    const Shape& s = w.shapes[p.shape[i]];
+    // Aspect ratio = length / width of the swept rod.
+    aspect[k] = s.vertexCount() == 2 ? ((s.vertices[1] - s.vertices[0]).norm() + 2 * s.radius) / (2 * s.radius) : 1.0;
+    ids[k] = p.id[i];
+  }
+  file_.createGroup(g);
+  file_.writeReal(g + "/position", pos, 2);
+  file_.writeReal(g + "/velocity", vel, 2);
+  file_.writeReal(g + "/theta", theta);
+  file_.writeReal(g + "/omega", omega);
+  file_.writeReal(g + "/aspect_ratio", aspect);
+  file_.writeUInt32(g + "/id", ids);
+  file_.setAttribute(g, "time", w.time);
+  file_.setAttribute(g, "step", static_cast<std::int64_t>(w.step));
+  file_.setAttribute(g, "count", static_cast<std::int64_t>(n));
+}
+
+void RunFile::writeSnapshot(const World& w) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/snapshots/%06zu", snapshots_.size());
+  writeParticles(w, name);
+  snapshots_.push_back({name, w.time, static_cast<std::size_t>(w.particles.mobileCount())});
+  file_.flush();
+}
+
+void RunFile::appendSeries(const SeriesRow& r) {
+  file_.appendReal("/series/time", r.time);
+  file_.appendReal("/series/inserted", r.inserted);
+  file_.appendReal("/series/kinetic_energy", r.kinetic_energy);
+  file_.appendReal("/series/contacts", r.contacts);
+  file_.appendReal("/series/max_overlap", r.max_overlap);
+  file_.appendReal("/series/steps_per_second", r.steps_per_second);
+}
+
+void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds) {
+  writeParticles(w, "/final");
+  file_.setAttribute("/final", "stop_reason", stop_reason);
+  file_.setAttribute("/final", "wall_seconds", wall_seconds);
+  const std::size_t n = w.contacts.size();
+  std::vector<std::uint64_t> key(n);
+  std::vector<std::uint32_t> a(n), b(n);
+  std::vector<double> normal(2 * n), point(2 * n), overlap(n), force(2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Contact& c = w.contacts[k];
+    key[k] = c.key;
+    a[k] = FeatureKey::idA(c.key);
+    b[k] = FeatureKey::idB(c.key);
+    normal[2 * k] = c.nx; normal[2 * k + 1] = c.ny;
+    point[2 * k] = c.px; point[2 * k + 1] = c.py;
+    overlap[k] = c.delta;
+    force[2 * k] = c.fx; force[2 * k + 1] = c.fy;
+  }
+  file_.createGroup("/final/contacts");
+  file_.writeUInt64("/final/contacts/key", key);
+  file_.writeUInt32("/final/contacts/a", a);
+  file_.writeUInt32("/final/contacts/b", b);
+  file_.writeReal("/final/contacts/normal", normal, 2);
+  file_.writeReal("/final/contacts/point", point, 2);
+  file_.writeReal("/final/contacts/overlap", overlap);
+  file_.writeReal("/final/contacts/force", force, 2);
+  // Walls, so that readers can draw the box: endpoints (m x 4) and radius (m).
+  const ParticleStore& p = w.particles;
+  std::vector<double> ends, radius;
+  for (int i = 0; i < p.first_mobile; ++i) {
+    const Shape& s = w.shapes[p.shape[i]];
+    const double c = std::cos(p.th[0][i]), sn = std::sin(p.th[0][i]);
+    for (int k = 0; k < 2; ++k) {
+      ends.push_back(p.x[0][i] + c * s.vertices[k].x());
+      ends.push_back(p.y[0][i] + sn * s.vertices[k].x());
+    }
+    radius.push_back(s.radius);
+  }
+  file_.writeReal("/final/walls/endpoints", ends, 4);
+  file_.writeReal("/final/walls/radius", radius);
+  file_.flush();
+}
+
+}  // namespace rods

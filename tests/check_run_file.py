@@ -1,0 +1,31 @@
+"""Reads a rods run file with h5py and checks the documented layout (docs/output.md)."""
+import sys
+
+import h5py
+import numpy as np
+
+f = h5py.File(sys.argv[1], "r")
+assert f.attrs["program"] == "rods", f.attrs["program"]
+assert "[particles]" in f.attrs["scene_toml"]
+n = int(f["/scene"].attrs["particles.count"])
+snaps = sorted(f["/snapshots"].keys())
+assert len(snaps) >= 2, snaps
+for name in snaps + ["../final"]:
+    g = f["/snapshots/" + name] if name != "../final" else f["/final"]
+    c = int(g.attrs["count"])
+    assert g["position"].shape == (c, 2), g["position"].shape
+    assert g["velocity"].shape == (c, 2)
+    for key in ("theta", "omega", "aspect_ratio", "id"):
+        assert g[key].shape == (c,), (key, g[key].shape)
+    assert np.all(np.isfinite(g["position"][:]))
+final = f["/final"]
+assert final["position"].shape == (n, 2)
+assert final["position"].compression == "gzip"
+assert np.all(final["position"][:, 1] > 0), "rods below the floor"
+contacts = final["contacts"]
+m = contacts["key"].shape[0]
+assert contacts["force"].shape == (m, 2) and contacts["a"].shape == (m,)
+t = f["/series/time"][:]
+assert np.all(np.diff(t) > 0), "series time must increase"
+assert f["/series/inserted"][-1] == n
+print(f"ok: {n} rods, {len(snaps)} snapshots, {m} contacts, {len(t)} series rows")

@@ -1,0 +1,23 @@
+# Runs `rods deposit` on a tiny scene, `rods info` on its file, and checks the file with h5py.
+execute_process(COMMAND ${RODS} deposit --help RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "rods deposit --help failed: ${rc}")
+endif()
+execute_process(COMMAND ${RODS} deposit ${SRC}/tests/data/tiny.toml --out ${OUT} --threads 2
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "rods deposit failed: ${rc}")
+endif()
+execute_process(COMMAND ${RODS} info ${OUT}/run.h5 RESULT_VARIABLE rc OUTPUT_VARIABLE info)
+if(NOT rc EQUAL 0 OR NOT info MATCHES "final: 12 rods")
+  message(FATAL_ERROR "rods info failed (${rc}):\n${info}")
+endif()
+execute_process(COMMAND ${RODS} deposit ${SRC}/tests/data/tiny.toml --set particles.cont=3
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "did you mean 'particles.count'")
+  message(FATAL_ERROR "bad --set was not rejected with exit code 2 (${rc}): ${err}")
+endif()
+execute_process(COMMAND /usr/bin/python3 ${SRC}/tests/check_run_file.py ${OUT}/run.h5 RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "h5py check of the run file failed: ${rc}")
+endif()
