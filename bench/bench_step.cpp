@@ -42,7 +42,9 @@ void BM_GraphStep(benchmark::State& state) {
   World w = bed(n, d, bo);
   GraphOptions o;
   o.threads = static_cast<int>(state.range(3));
-  if (const char* c = std::getenv("RODS_BENCH_CELL")) o.cell_size = std::atof(c);  // experiments
+  // Layout experiments; results do not depend on either.
+  if (const char* c = std::getenv("RODS_BENCH_CELL")) o.cell_size = std::atof(c);
+  if (const char* b = std::getenv("RODS_BENCH_BANDS_PER_THREAD")) o.bands_per_thread = std::atoi(b);
   GraphStepper stepper(w, o);
   stepper.step();  // warm up the buffers
   std::uint64_t contacts = 0, candidates = 0, steps = 0;
