@@ -17,6 +17,11 @@ add_compile_options(-Wall -Wextra)
 if(RODS_SANITIZE)
   add_compile_options(-fsanitize=${RODS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${RODS_SANITIZE})
+  if(RODS_SANITIZE MATCHES "undefined")
+    # oneTBB's graph tasks downcast after destruction inside its own headers (a false vptr report
+    # in TBB); rods itself has no virtual classes for the check to cover.
+    add_compile_options(-fno-sanitize=vptr)
+  endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
