@@ -73,6 +73,18 @@ inline void forEachFeatureContact(const WorldShape& a, const WorldShape& b, doub
       }
     }
   };
+  if (a.vertex_count == 2 && a.edge_count == 1 && b.vertex_count == 2 && b.edge_count == 1 &&
+      a.inv_edge2 > 0.0 && b.inv_edge2 > 0.0) {
+    // Rod-rod fast path: the same four tests as the loops below, unrolled.
+    const Vec2 a0(a.vx[0], a.vy[0]), a1(a.vx[1], a.vy[1]);
+    const Vec2 b0(b.vx[0], b.vy[0]), b1(b.vx[1], b.vy[1]);
+    const Vec2 ea = a1 - a0, eb = b1 - b0;
+    if (vertexEdge(a0, b0, eb, b.inv_edge2, a.radius, b.radius, range, hit)) emit(0, 0, 0, hit);
+    if (vertexEdge(a1, b0, eb, b.inv_edge2, a.radius, b.radius, range, hit)) emit(0, 1, 0, hit);
+    if (vertexEdge(b0, a0, ea, a.inv_edge2, b.radius, a.radius, range, hit)) emit(1, 0, 0, hit);
+    if (vertexEdge(b1, a0, ea, a.inv_edge2, b.radius, a.radius, range, hit)) emit(1, 1, 0, hit);
+    return;
+  }
   if (a.edge_count == 0 && b.edge_count == 0) {
     const Vec2 va(a.vx[0], a.vy[0]);
     const Vec2 vb(b.vx[0], b.vy[0]);

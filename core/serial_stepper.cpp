@@ -11,10 +11,7 @@ using laws::NoFriction;
 SerialStepper::SerialStepper(World& world, StepperOptions options) : w_(world) {
   const ModelParams& p = w_.params;
   if (!(p.dt > 0.0)) throw std::invalid_argument("dt must be > 0");
-  double diameter = 0.0;
-  for (const Shape& s : w_.shapes) diameter = std::max(diameter, 2.0 * s.radius);
-  if (diameter <= 0.0) diameter = 1.0;
-  cell_size_ = (options.cell_size > 0.0 ? options.cell_size : 1.0) * diameter;
+  cell_size_ = broadphaseCellSize(w_, options.cell_size);
   particlesChanged();
 }
 

@@ -12,7 +12,7 @@
 namespace rods {
 
 struct StepperOptions {
-  // Broadphase cell edge in units of the largest sweep diameter; 0 picks the default.
+  // Broadphase cell edge in sweep diameters; 0: 0.7 of the longest particle.
   double cell_size = 0.0;
 };
 

@@ -23,6 +23,22 @@ void WorldGeometry::layout(const World& w) {
   boxes.resize(n);
 }
 
+double broadphaseCellSize(const World& w, double in_diameters) {
+  const ParticleStore& p = w.particles;
+  double diameter = 0.0, longest = 0.0;
+  std::vector<bool> seen(w.shapes.size(), false);
+  for (int i = p.first_mobile; i < p.size(); ++i) {
+    if (seen[p.shape[i]]) continue;
+    seen[p.shape[i]] = true;
+    const Shape& s = w.shapes[p.shape[i]];
+    diameter = std::max(diameter, 2.0 * s.radius);
+    longest = std::max(longest, 2.0 * s.boundingRadius());
+  }
+  if (diameter <= 0.0) diameter = 1.0;
+  if (in_diameters > 0.0) return in_diameters * diameter;
+  return std::max(diameter, 0.7 * longest);
+}
+
 void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin, int end) {
   const ParticleStore& p = w.particles;
   const double grow = 0.5 * margin;
@@ -61,7 +77,7 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
     const int a = w.index_of_id[id_a], b = w.index_of_id[id_b];
     const WorldShape sa = g.shapeOf(w, a), sb = g.shapeOf(w, b);
     forEachFeatureContact(sa, sb, range, [&](int owner, int vertex, int edge, const VertexEdgeHit& h) {
-      Contact c;
+      Contact& c = out.emplace_back();
       c.key = FeatureKey::pack(id_a, id_b, owner, vertex, edge);
       c.a = a;
       c.b = b;
@@ -72,7 +88,6 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
       c.px = h.point.x();
       c.py = h.point.y();
       c.delta = h.delta;
-      out.push_back(c);
       stats.max_overlap = std::max(stats.max_overlap, h.delta);
       ++stats.contacts;
     });

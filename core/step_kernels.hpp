@@ -34,6 +34,11 @@ struct WorldGeometry {
   }
 };
 
+// Broadphase cell edge: `in_diameters` sweep diameters if > 0, else 0.7 of the longest mobile
+// particle (measured: for d = 5 rods, 3.5 w cells need 27 % fewer instructions in the
+// broadphase than 1 w cells; walls are not counted, they are clipped to the grid).
+double broadphaseCellSize(const World& w, double in_diameters);
+
 // Transforms body vertices to world frame and computes bounding boxes grown by margin/2, so two
 // boxes overlap whenever the shapes are within `margin` of each other.
 void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin, int end);

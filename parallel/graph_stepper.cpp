@@ -167,13 +167,10 @@ void GraphStepper::Impl::rebuild(int threads) {
   walls.clear();
   for (int i = 0; i < p.first_mobile; ++i) walls.push_back(i);
 
-  double diameter = 0.0;
   max_box_height = 0.0;
-  for (const Shape& s : w.shapes) diameter = std::max(diameter, 2.0 * s.radius);
   for (int i = p.first_mobile; i < n; ++i)
     max_box_height = std::max(max_box_height, 2.0 * w.shapes[p.shape[i]].boundingRadius() + range);
-  if (diameter <= 0) diameter = 1.0;
-  cell = (opt.cell_size > 0 ? opt.cell_size : 1.0) * diameter;
+  cell = broadphaseCellSize(w, opt.cell_size);
 
   // The box, if walls bound the scene: particles must stay inside its x-range and above its floor.
   has_box = !walls.empty();
