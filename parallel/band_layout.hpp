@@ -11,20 +11,21 @@ namespace rods {
 
 struct BandLayout {
   CellGrid grid;
-  int rows_per_band = 1;
-  int band_count = 1;
+  int min_rows = 1;                // a band is at least this many rows (one particle box)
+  std::vector<int> start_row;      // band b covers rows [start_row[b], start_row[b + 1])
+  std::vector<int> band_of_row;    // per grid row
 
-  int row0(int b) const { return b * rows_per_band; }
-  int row1(int b) const { return b == band_count - 1 ? grid.ny : (b + 1) * rows_per_band; }
+  int bandCount() const { return static_cast<int>(start_row.size()) - 1; }
+  int row0(int b) const { return start_row[b]; }
+  int row1(int b) const { return start_row[b + 1]; }
   // The band owning a box: the band of its lower edge's (clamped) cell row.
-  int bandOfY(double y0) const {
-    const int b = grid.cellY(y0) / rows_per_band;
-    return b < band_count ? b : band_count - 1;
-  }
+  int bandOfY(double y0) const { return band_of_row[grid.cellY(y0)]; }
 
   // domain: region to cover; cell: cell edge; max_box_height: tallest particle box (the band
-  // floor); target_bands: how many bands to aim for (more bands, more parallelism and overhead).
-  static BandLayout make(const Aabb& domain, double cell, double max_box_height, int target_bands);
+  // floor); target_bands: how many bands to aim for; box_y0: lower edges of the particles' boxes,
+  // so that the bands hold about equal numbers of particles (results do not depend on it).
+  static BandLayout make(const Aabb& domain, double cell, double max_box_height, int target_bands,
+                         const std::vector<double>& box_y0);
 };
 
 }  // namespace rods

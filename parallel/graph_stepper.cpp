@@ -198,12 +198,15 @@ void GraphStepper::Impl::rebuild(int threads) {
     domain.x1 = std::min(domain.x1, box_limits.x1);
     domain.y0 = std::max(domain.y0, box_limits.y0);
   }
-  layout = BandLayout::make(domain, cell, max_box_height, std::max(1, opt.bands_per_thread * threads));
+  std::vector<double> box_y0;
+  box_y0.reserve(p.mobileCount());
+  for (int i = p.first_mobile; i < n; ++i) box_y0.push_back(geometry.boxes[i].y0);
+  layout = BandLayout::make(domain, cell, max_box_height, std::max(1, opt.bands_per_thread * threads), box_y0);
 
-  bands.assign(layout.band_count, Band{});
+  bands.assign(layout.bandCount(), Band{});
   band_of.assign(n, -1);
   slot_of.assign(n, -1);
-  for (int b = 0; b < layout.band_count; ++b) {
+  for (int b = 0; b < layout.bandCount(); ++b) {
     bands[b].row0 = layout.row0(b);
     bands[b].row1 = layout.row1(b);
   }
@@ -282,7 +285,7 @@ void GraphStepper::Impl::predict(int b) {
 void GraphStepper::Impl::bin(int b) {
   Band& band = bands[b];
   band.owned_next.clear();
-  for (int nb = std::max(0, b - 1); nb <= std::min(layout.band_count - 1, b + 1); ++nb)
+  for (int nb = std::max(0, b - 1); nb <= std::min(layout.bandCount() - 1, b + 1); ++nb)
     for (const std::int32_t i : bands[nb].owned)
       if (band_of[i] == b) band.owned_next.push_back(i);
   for (const Band& other : bands)  // rare: particles that jumped over a whole band
@@ -380,7 +383,7 @@ void GraphStepper::Impl::gather(int b) {
   Band& band = bands[b];
   ParticleStore& p = w.particles;
   const int first_mobile = p.first_mobile;
-  const Band* above = b + 1 < layout.band_count ? &bands[b + 1] : nullptr;
+  const Band* above = b + 1 < layout.bandCount() ? &bands[b + 1] : nullptr;
   const bool friction = features.friction;
   if (friction) band.springs_next.clear();
   for (std::size_t s = 0; s < band.owned_next.size(); ++s) {
@@ -457,7 +460,7 @@ void GraphStepper::Impl::analysis(int b) {
 template <class Integrator, class Tangential, bool kCohesion>
 void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   const laws::ContactLaw<Tangential> law = laws::makeLaw<Tangential>(w.params);
-  const int B = layout.band_count;
+  const int B = layout.bandCount();
   // Nodes first, then the graph they belong to.
   nodes.clear();
   start.reset();
@@ -574,7 +577,7 @@ std::size_t GraphStepper::memoryBytes() const {
   return total;
 }
 
-int GraphStepper::bandCount() const { return impl_->layout.band_count; }
+int GraphStepper::bandCount() const { return impl_->layout.bandCount(); }
 
 std::vector<std::string> GraphStepper::nodeNames() const { return impl_->names; }
 

@@ -28,7 +28,8 @@ struct GraphOptions {
   int threads = 0;            // 0: all cores
   bool analysis = false;      // in-situ kinetic energy and contact counts per step
   double cell_size = 0.0;     // in sweep diameters; 0: 0.7 of the longest particle
-  int bands_per_thread = 8;   // layout target; results do not depend on it
+  int bands_per_thread = 1;   // layout target (bands hold equal particle counts); results do
+                              // not depend on it
 };
 
 struct InSituAnalysis {

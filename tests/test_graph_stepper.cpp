@@ -59,14 +59,17 @@ TEST_CASE("graph stepper equals the serial stepper bit for bit, for 1, 2, 3, 4 a
   const World pile = kickedPile(600, 1e3, 0.5);
   const int steps = 2000;
   const std::uint64_t reference = serialHash(pile, steps);
+  GraphOptions many_bands;
+  many_bands.threads = 2;
+  many_bands.bands_per_thread = 4;  // the test must exercise cross-band contacts
   {
     World probe = pile;
-    GraphStepper g(probe, GraphOptions{2});
+    GraphStepper g(probe, many_bands);
     INFO("bands: " << g.bandCount());
-    CHECK(g.bandCount() >= 4);  // the test must exercise cross-band contacts
+    CHECK(g.bandCount() >= 4);
   }
   for (int threads : {1, 2, 3, 4, 8}) {
-    GraphOptions o;
+    GraphOptions o = many_bands;
     o.threads = threads;
     INFO("threads " << threads);
     CHECK(graphHash(pile, steps, o) == reference);
