@@ -101,6 +101,7 @@ struct GraphStepper::Impl {
 
   // ---- layout and ownership -------------------------------------------------------------
   void rebuild(int threads);
+  bool appendParticles();
   void importSprings();
   void exportContacts();
   template <class Integrator, class Tangential, bool kCohesion>
@@ -219,6 +220,37 @@ void GraphStepper::Impl::rebuild(int threads) {
   laid_out_for = n;
   relayout_wanted = false;
   buildGraphForScene();
+}
+
+// Particles appended since the last layout (the feed) join the band of their position without
+// rebuilding the graph, as long as they fit the layout: mobile, of a shape already laid out, and
+// inside the domain. Returns false when a full rebuild is needed.
+bool GraphStepper::Impl::appendParticles() {
+  ParticleStore& p = w.particles;
+  const int n_old = laid_out_for, n = p.size();
+  if (n_old < 0 || n <= n_old || static_cast<int>(geometry.shape_info.size()) != static_cast<int>(w.shapes.size()))
+    return false;
+  for (int i = n_old; i < n; ++i)
+    if (p.isFixed(i) || 2.0 * w.shapes[p.shape[i]].boundingRadius() + w.params.contactRange() > max_box_height)
+      return false;
+  geometry.layout(w);
+  computeGeometry(w, geometry, w.params.contactRange(), n_old, n);
+  for (int i = n_old; i < n; ++i) {
+    const Aabb& b = geometry.boxes[i];
+    if (b.y0 < domain.y0 || b.y1 > domain.y1 || b.x0 < domain.x0 || b.x1 > domain.x1) return false;
+  }
+  band_of.resize(n, -1);
+  slot_of.resize(n, -1);
+  spring_band.resize(n, -1);
+  spring_begin.resize(n, 0);
+  spring_count.resize(n, 0);
+  for (int i = n_old; i < n; ++i) {
+    const int b = layout.bandOfY(geometry.boxes[i].y0);
+    band_of[i] = b;
+    bands[b].owned.push_back(i);  // the newest index: the list stays ascending
+  }
+  laid_out_for = n;
+  return true;
 }
 
 void GraphStepper::Impl::importSprings() {
@@ -546,6 +578,7 @@ GraphStepper::GraphStepper(World& world, GraphOptions options) {
 GraphStepper::~GraphStepper() = default;
 
 void GraphStepper::particlesChanged() {
+  if (impl_->appendParticles()) return;
   impl_->exportContacts();
   impl_->rebuild(threads_);
 }
@@ -618,6 +651,13 @@ void GraphStepper::step() {
           break;
         }
       }
+  }
+  // Bands drift out of balance as the deposit grows: lay out again when one holds twice its share.
+  if (!m.relayout_wanted && m.bands.size() > 1) {
+    std::size_t largest = 0;
+    for (const Band& b : m.bands) largest = std::max(largest, b.owned.size());
+    if (largest > 2 * static_cast<std::size_t>(w.particles.mobileCount()) / m.bands.size() + 64)
+      m.relayout_wanted = true;
   }
   stats_ = st;
   analysis_ = an;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <set>
 
+#include "feeder.hpp"
 #include "graph_stepper.hpp"
 #include "packed_bed.hpp"
 #include "random.hpp"
@@ -201,4 +202,38 @@ TEST_CASE("short cohesive frictional pile with analysis, for the ThreadSanitizer
     INFO("threads " << threads);
     CHECK(graphHash(pile, 150, o) == reference);
   }
+}
+
+TEST_CASE("particles added during the run (the feed) keep graph and serial identical",
+          "[graph][feed]") {
+  auto run = [](bool graph) {
+    World w;
+    w.params.cohesion_force = 1e-4;
+    addBox(w, 60, 200);
+    FeedSpec f;
+    f.count = 40;
+    f.aspect_ratio = 3;
+    f.box_width = 60;
+    f.box_height = 200;
+    f.rate = 4000;  // one rod every 50 steps
+    f.max_speed = 3;
+    Feeder feeder(f, w.addShape(makeRod(3)));
+    feeder.feed(w, 0);
+    std::unique_ptr<SerialStepper> s;
+    std::unique_ptr<GraphStepper> g;
+    if (graph) g = std::make_unique<GraphStepper>(w, GraphOptions{2});
+    else s = std::make_unique<SerialStepper>(w);
+    for (int k = 0; k < 3000; ++k) {
+      if (feeder.feed(w, w.time) > 0) {
+        if (g) g->particlesChanged();
+        else s->particlesChanged();
+      }
+      if (g) g->step();
+      else s->step();
+    }
+    if (g) g->syncWorld();
+    REQUIRE(w.particles.mobileCount() == 40);
+    return stateHash(w);
+  };
+  CHECK(run(true) == run(false));
 }
