@@ -22,9 +22,17 @@ const World& bed(int n, double d, double bo) {
   return it->second;
 }
 
+// Times stepper.step() and reports the counters; bytes: heap bytes of the stepper (0: unknown).
 template <class Stepper>
-void report(benchmark::State& state, const World& w, const Stepper& s, std::uint64_t steps,
-            std::uint64_t contacts, std::uint64_t candidates, double bytes) {
+void timeSteps(benchmark::State& state, const World& w, Stepper& stepper, double bytes) {
+  stepper.step();  // warm up the buffers
+  std::uint64_t contacts = 0, candidates = 0, steps = 0;
+  for (auto _ : state) {
+    stepper.step();
+    contacts += stepper.lastStats().contacts;
+    candidates += stepper.lastStats().candidate_pairs;
+    ++steps;
+  }
   const int mobile = w.particles.mobileCount();
   state.SetItemsProcessed(static_cast<int64_t>(steps) * mobile);
   state.counters["particle_steps_per_s"] =
@@ -32,7 +40,6 @@ void report(benchmark::State& state, const World& w, const Stepper& s, std::uint
   state.counters["contacts_per_particle"] = double(contacts) / double(steps) / mobile;
   state.counters["candidates_per_contact"] = double(candidates) / double(std::max<std::uint64_t>(contacts, 1));
   state.counters["bytes_per_particle"] = bytes / mobile;
-  (void)s;
 }
 
 void BM_GraphStep(benchmark::State& state) {
@@ -46,16 +53,8 @@ void BM_GraphStep(benchmark::State& state) {
   if (const char* c = std::getenv("RODS_BENCH_CELL")) o.cell_size = std::atof(c);
   if (const char* b = std::getenv("RODS_BENCH_BANDS_PER_THREAD")) o.bands_per_thread = std::atoi(b);
   GraphStepper stepper(w, o);
-  stepper.step();  // warm up the buffers
-  std::uint64_t contacts = 0, candidates = 0, steps = 0;
-  for (auto _ : state) {
-    stepper.step();
-    contacts += stepper.lastStats().contacts;
-    candidates += stepper.lastStats().candidate_pairs;
-    ++steps;
-  }
   state.counters["bands"] = stepper.bandCount();
-  report(state, w, stepper, steps, contacts, candidates, double(stepper.memoryBytes()));
+  timeSteps(state, w, stepper, double(stepper.memoryBytes()));
 }
 
 void BM_SerialStep(benchmark::State& state) {
@@ -64,15 +63,7 @@ void BM_SerialStep(benchmark::State& state) {
   const double bo = static_cast<double>(state.range(2));
   World w = bed(n, d, bo);
   SerialStepper stepper(w);
-  stepper.step();
-  std::uint64_t contacts = 0, candidates = 0, steps = 0;
-  for (auto _ : state) {
-    stepper.step();
-    contacts += stepper.lastStats().contacts;
-    candidates += stepper.lastStats().candidate_pairs;
-    ++steps;
-  }
-  report(state, w, stepper, steps, contacts, candidates, 0.0);
+  timeSteps(state, w, stepper, 0.0);
 }
 
 void graphArgs(benchmark::internal::Benchmark* b) {

@@ -1,5 +1,7 @@
 #include "packing_svg.hpp"
 
+#include "xml_escape.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -38,17 +40,6 @@ void appendAttr(std::string& out, const char* name, double v) {
   out += '"';
 }
 
-void appendEscaped(std::string& out, const std::string& text) {
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-}
 
 // HSL (saturation 1) to "#rrggbb".
 std::string hslColor(double hue_deg, double lightness) {
@@ -239,7 +230,7 @@ void writePackingSvg(const World& w, const std::string& path, const SvgOptions& 
     appendAttr(out, "y", -y1 - 0.5 * font);
     appendAttr(out, "font-size", font);
     out += " font-family=\"sans-serif\" text-anchor=\"middle\">";
-    appendEscaped(out, o.title);
+    appendXmlEscaped(out, o.title);
     out += "</text>\n";
   }
 

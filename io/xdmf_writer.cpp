@@ -1,5 +1,7 @@
 #include "xdmf_writer.hpp"
 
+#include "xml_escape.hpp"
+
 #include <charconv>
 #include <cstdio>
 #include <fstream>
@@ -8,22 +10,6 @@
 
 namespace rods {
 namespace {
-
-std::string escapeXml(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string unescapeXml(const std::string& text) {
   static const std::pair<const char*, char> kEntities[] = {
@@ -73,7 +59,7 @@ void appendDataItem(std::ostringstream& out, const std::string& dims, const char
 
 void writeXdmf(const std::string& xdmf_path, const std::string& h5_file_name,
                const std::vector<XdmfSnapshot>& snapshots) {
-  const std::string file = escapeXml(h5_file_name);
+  const std::string file = xmlEscaped(h5_file_name);
   std::ostringstream out;
   out << "<?xml version=\"1.0\" ?>\n"
       << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
@@ -81,7 +67,7 @@ void writeXdmf(const std::string& xdmf_path, const std::string& h5_file_name,
       << "  <Domain>\n"
       << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const XdmfSnapshot& s : snapshots) {
-    const std::string g = escapeXml(normalizedGroup(s.group));
+    const std::string g = xmlEscaped(normalizedGroup(s.group));
     const std::string n = std::to_string(s.count);
     const std::string n2 = n + " 2";
     out << "      <Grid Name=\"" << g.substr(1) << "\" GridType=\"Uniform\">\n"
