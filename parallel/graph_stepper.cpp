@@ -59,6 +59,7 @@ struct Band {
   std::vector<std::int32_t> own_start, own_ref, low_start, low_ref;
   std::vector<SpringRecord> springs_prev, springs_next;
   std::int32_t bad_particle = -1;  // non-finite or outside the box after predict
+  bool left_domain = false;        // a box outside the layout's domain: lay out again
   double kinetic_energy = 0;
 };
 
@@ -294,6 +295,7 @@ void GraphStepper::Impl::predict(int b) {
   const double range = w.params.contactRange();
   band.far_movers.clear();
   band.bad_particle = -1;
+  band.left_domain = false;
   for (const std::int32_t i : band.owned) {
     Integrator::predictOne(p.x, i);
     Integrator::predictOne(p.y, i);
@@ -308,6 +310,8 @@ void GraphStepper::Impl::predict(int b) {
       band_of[i] = b;  // keep the bookkeeping consistent; the step reports the error
       continue;
     }
+    // Outside the domain the cells clamp (still correct) but the bands lose their balance.
+    band.left_domain |= box.y1 > domain.y1 || box.y0 < domain.y0 || box.x0 < domain.x0 || box.x1 > domain.x1;
     const int nb = layout.bandOfY(box.y0);
     band_of[i] = nb;
     if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
@@ -317,13 +321,23 @@ void GraphStepper::Impl::predict(int b) {
 void GraphStepper::Impl::bin(int b) {
   Band& band = bands[b];
   band.owned_next.clear();
-  for (int nb = std::max(0, b - 1); nb <= std::min(layout.bandCount() - 1, b + 1); ++nb)
+  // Each source list is ascending: merge them as they are appended (sorting only the rare jumpers).
+  for (int nb = std::max(0, b - 1); nb <= std::min(layout.bandCount() - 1, b + 1); ++nb) {
+    const std::size_t mid = band.owned_next.size();
     for (const std::int32_t i : bands[nb].owned)
       if (band_of[i] == b) band.owned_next.push_back(i);
+    std::inplace_merge(band.owned_next.begin(), band.owned_next.begin() + static_cast<std::ptrdiff_t>(mid),
+                       band.owned_next.end());
+  }
+  const std::size_t mid = band.owned_next.size();
   for (const Band& other : bands)  // rare: particles that jumped over a whole band
     for (const std::int32_t i : other.far_movers)
       if (band_of[i] == b) band.owned_next.push_back(i);
-  std::sort(band.owned_next.begin(), band.owned_next.end());
+  if (band.owned_next.size() > mid) {
+    std::sort(band.owned_next.begin() + static_cast<std::ptrdiff_t>(mid), band.owned_next.end());
+    std::inplace_merge(band.owned_next.begin(), band.owned_next.begin() + static_cast<std::ptrdiff_t>(mid),
+                       band.owned_next.end());
+  }
   for (std::size_t s = 0; s < band.owned_next.size(); ++s) slot_of[band.owned_next[s]] = static_cast<int>(s);
 }
 
@@ -642,15 +656,7 @@ void GraphStepper::step() {
     an.contacts += b.contacts.size();
     b.owned.swap(b.owned_next);
     if (m.features.friction) b.springs_prev.swap(b.springs_next);
-    // Particles that leave the domain stay correct (cells clamp) but unbalance the bands.
-    if (!m.relayout_wanted)
-      for (std::int32_t i : b.owned) {
-        const Aabb& box = m.geometry.boxes[i];
-        if (box.y1 > m.domain.y1 || box.y0 < m.domain.y0 || box.x0 < m.domain.x0 || box.x1 > m.domain.x1) {
-          m.relayout_wanted = true;
-          break;
-        }
-      }
+    m.relayout_wanted |= b.left_domain;
   }
   // Bands drift out of balance as the deposit grows: lay out again when one holds twice its share.
   if (!m.relayout_wanted && m.bands.size() > 1) {
