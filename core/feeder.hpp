@@ -40,8 +40,6 @@ class Feeder {
   // something (0 when empty).
   double depositTop(const World& w) const;
   const FeedSpec& spec() const { return spec_; }
-  Random& random() { return rng_; }
-  void restore(int inserted) { inserted_ = inserted; }
 
  private:
   bool fits(const World& w, const Vec2& p0, const Vec2& p1) const;
