@@ -57,6 +57,7 @@ struct Band {
   // Incidence of the band's contacts, in key order: per owned particle ("own") and per particle
   // of the band below ("low"); entries are contact index * 2 + (particle is b).
   std::vector<std::int32_t> own_start, own_ref, low_start, low_ref;
+  std::vector<std::int32_t> endpoint_code;  // scratch of narrow(): list and slot per endpoint
   std::vector<SpringRecord> springs_prev, springs_next;
   std::int32_t bad_particle = -1;  // non-finite or outside the box after predict
   bool left_domain = false;        // a box outside the layout's domain: lay out again
@@ -372,24 +373,35 @@ void GraphStepper::Impl::narrow(int b) {
   const std::size_t n_low = b > 0 ? bands[b - 1].owned_next.size() : 0;
   band.own_start.assign(n_own + 1, 0);
   band.low_start.assign(n_low + 1, 0);
-  for (const Contact& c : band.contacts)
-    for (const std::int32_t i : {c.a, c.b})
-      if (i >= first_mobile) ++(band_of[i] == b ? band.own_start : band.low_start)[slot_of[i] + 1];
+  // One pass looks up each endpoint's list and slot (random reads) and keeps the code; the fill
+  // pass then reads the codes in order. Code: slot * 2 + (owned by the band below), -1 for walls.
+  band.endpoint_code.resize(2 * band.contacts.size());
+  for (std::size_t k = 0; k < band.contacts.size(); ++k) {
+    const Contact& c = band.contacts[k];
+    for (int side = 0; side < 2; ++side) {
+      const std::int32_t i = side == 0 ? c.a : c.b;
+      std::int32_t code = -1;
+      if (i >= first_mobile) {
+        const bool low = band_of[i] != b;
+        code = 2 * slot_of[i] + (low ? 1 : 0);
+        ++(low ? band.low_start : band.own_start)[slot_of[i] + 1];
+      }
+      band.endpoint_code[2 * k + side] = code;
+    }
+  }
   for (std::size_t s = 0; s < n_own; ++s) band.own_start[s + 1] += band.own_start[s];
   for (std::size_t s = 0; s < n_low; ++s) band.low_start[s + 1] += band.low_start[s];
   band.own_ref.resize(band.own_start.back());
   band.low_ref.resize(band.low_start.back());
   std::vector<std::int32_t>& own_fill = band.own_start;  // reused as cursors, restored below
   std::vector<std::int32_t>& low_fill = band.low_start;
-  for (std::size_t k = 0; k < band.contacts.size(); ++k) {
-    const Contact& c = band.contacts[k];
-    for (int side = 0; side < 2; ++side) {
-      const std::int32_t i = side == 0 ? c.a : c.b;
-      if (i < first_mobile) continue;
-      const std::int32_t ref = static_cast<std::int32_t>(2 * k + side);
-      if (band_of[i] == b) band.own_ref[own_fill[slot_of[i]]++] = ref;
-      else band.low_ref[low_fill[slot_of[i]]++] = ref;
-    }
+  const std::size_t refs = band.endpoint_code.size();
+  for (std::size_t e = 0; e < refs; ++e) {
+    const std::int32_t code = band.endpoint_code[e];
+    if (code < 0) continue;
+    const std::int32_t ref = static_cast<std::int32_t>(e);  // contact index * 2 + side
+    if (code & 1) band.low_ref[low_fill[code >> 1]++] = ref;
+    else band.own_ref[own_fill[code >> 1]++] = ref;
   }
   // The cursors now point at each list's end, which is the next list's start: shift back.
   for (std::size_t s = n_own; s > 0; --s) own_fill[s] = own_fill[s - 1];
@@ -619,7 +631,8 @@ std::size_t GraphStepper::memoryBytes() const {
   for (const Band& b : m.bands)
     total += bytes(b.owned) + bytes(b.owned_next) + bytes(b.far_movers) + bytes(b.members) +
              bytes(b.pairs) + bytes(b.contacts) + bytes(b.own_start) + bytes(b.own_ref) +
-             bytes(b.low_start) + bytes(b.low_ref) + bytes(b.springs_prev) + bytes(b.springs_next) +
+             bytes(b.low_start) + bytes(b.low_ref) + bytes(b.endpoint_code) + bytes(b.springs_prev) +
+             bytes(b.springs_next) +
              b.finder.memoryBytes();
   return total;
 }
