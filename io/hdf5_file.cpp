@@ -65,36 +65,31 @@ Handle openObject(hid_t file, const std::string& p) {
 }
 }  // namespace
 
-void File::setAttribute(const std::string& obj, const std::string& name, double v) {
+void File::writeScalarAttribute(const std::string& obj, const std::string& name, hid_t file_type,
+                                hid_t mem_type, const void* data) {
   Handle o = openObject(file_.get(), obj);
   if (!o.valid()) fail("no object", obj);
   if (H5Aexists(o.get(), name.c_str()) > 0) H5Adelete(o.get(), name.c_str());
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle a(H5Acreate2(o.get(), name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &v) < 0) fail("cannot write attribute " + name, obj);
+  Handle a(H5Acreate2(o.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!a.valid() || H5Awrite(a.get(), mem_type, data) < 0) fail("cannot write attribute " + name, obj);
+}
+
+void File::setAttribute(const std::string& obj, const std::string& name, double v) {
+  writeScalarAttribute(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v);
 }
 
 void File::setAttribute(const std::string& obj, const std::string& name, std::int64_t v) {
-  Handle o = openObject(file_.get(), obj);
-  if (!o.valid()) fail("no object", obj);
-  if (H5Aexists(o.get(), name.c_str()) > 0) H5Adelete(o.get(), name.c_str());
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle a(H5Acreate2(o.get(), name.c_str(), H5T_STD_I64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!a.valid() || H5Awrite(a.get(), H5T_NATIVE_INT64, &v) < 0) fail("cannot write attribute " + name, obj);
+  writeScalarAttribute(obj, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &v);
 }
 
 void File::setAttribute(const std::string& obj, const std::string& name, const std::string& v) {
-  Handle o = openObject(file_.get(), obj);
-  if (!o.valid()) fail("no object", obj);
-  if (H5Aexists(o.get(), name.c_str()) > 0) H5Adelete(o.get(), name.c_str());
   // Variable-length UTF-8, so that h5py reads a str (not bytes).
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle a(H5Acreate2(o.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   const char* data = v.c_str();
-  if (!a.valid() || H5Awrite(a.get(), type.get(), &data) < 0) fail("cannot write attribute " + name, obj);
+  writeScalarAttribute(obj, name, type.get(), type.get(), &data);
 }
 
 double File::attributeReal(const std::string& obj, const std::string& name) const {

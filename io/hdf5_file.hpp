@@ -59,6 +59,8 @@ class File {
 
  private:
   [[noreturn]] void fail(const std::string& what, const std::string& object) const;
+  void writeScalarAttribute(const std::string& object, const std::string& name, hid_t file_type,
+                            hid_t mem_type, const void* data);
   void writeTyped(const std::string& path, hid_t mem_type, hid_t file_type, const void* data,
                   std::size_t rows, std::size_t cols);
   std::string path_;
