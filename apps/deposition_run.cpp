@@ -101,7 +101,7 @@ double bulkAreaFraction(const World& w, double box_width) {
   double area = 0;
   for (int i = p.first_mobile; i < p.size(); ++i)
     if (p.y[0][i] >= y0 && p.y[0][i] < y1 && p.x[0][i] >= x0 && p.x[0][i] < x1)
-      area += areaMoments(w.shapes[p.shape[i]]).area;
+      area += w.area(i);
   return area / ((y1 - y0) * (x1 - x0));
 }
 

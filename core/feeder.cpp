@@ -24,7 +24,7 @@ double Feeder::depositTop(const World& w) const {
     if (!(y >= 0.0) || p.contact_count[i] == 0) continue;
     const std::size_t k = static_cast<std::size_t>(y / slab);
     if (k >= area.size()) area.resize(k + 1, 0.0);
-    area[k] += areaMoments(w.shapes[p.shape[i]]).area;
+    area[k] += w.area(i);
   }
   for (std::size_t k = area.size(); k-- > 0;)
     if (area[k] >= kDense * slab * spec_.box_width) return (k + 1) * slab;

@@ -36,6 +36,11 @@ struct ParticleStore {
   // Velocities from the scaled first derivatives.
   Vec2 velocity(int i, double dt) const { return Vec2(x[1][i], y[1][i]) / dt; }
   double angularVelocity(int i, double dt) const { return th[1][i] / dt; }
+  // Translational plus rotational kinetic energy of a mobile particle.
+  double kineticEnergy(int i, double dt) const {
+    const double vx = x[1][i] / dt, vy = y[1][i] / dt, om = th[1][i] / dt;
+    return 0.5 * mass[i] * (vx * vx + vy * vy) + 0.5 * om * om / inv_inertia[i];
+  }
 
   // Appends a particle at rest-derivatives zero except position, angle and velocities.
   int add(std::uint32_t particle_id, std::uint32_t shape_index, double m, double inertia,

@@ -57,10 +57,7 @@ double World::kineticEnergy() const {
   const ParticleStore& p = particles;
   const double dt = params.dt;
   double e = 0;
-  for (int i = p.first_mobile; i < p.size(); ++i) {
-    const double vx = p.x[1][i] / dt, vy = p.y[1][i] / dt, w = p.th[1][i] / dt;
-    e += 0.5 * p.mass[i] * (vx * vx + vy * vy) + 0.5 * w * w / p.inv_inertia[i];
-  }
+  for (int i = p.first_mobile; i < p.size(); ++i) e += p.kineticEnergy(i, dt);
   return e;
 }
 

@@ -33,6 +33,8 @@ struct World {
   // Mass-weighted mean over mobile particles (the m of Bo = F_c / (m g)).
   double meanMobileMass() const;
   double kineticEnergy() const;
+  // Area of a mobile particle, from its mass (no shape integration per call).
+  double area(int i) const { return particles.mass[i] / params.density; }
 };
 
 // Adds the paper's box: left, right and bottom walls whose inner faces are x = 0, x = width,

@@ -505,10 +505,7 @@ void GraphStepper::Impl::analysis(int b) {
   const ParticleStore& p = w.particles;
   const double dt = w.params.dt;
   double e = 0;
-  for (const std::int32_t i : bands[b].owned_next) {
-    const double vx = p.x[1][i] / dt, vy = p.y[1][i] / dt, om = p.th[1][i] / dt;
-    e += 0.5 * p.mass[i] * (vx * vx + vy * vy) + 0.5 * om * om / p.inv_inertia[i];
-  }
+  for (const std::int32_t i : bands[b].owned_next) e += p.kineticEnergy(i, dt);
   bands[b].kinetic_energy = e;
 }
 
