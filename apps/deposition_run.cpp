@@ -1,15 +1,22 @@
 #include "deposition_run.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <optional>
+#include <random>
 
+#include "checkpoint.hpp"
 #include "feeder.hpp"
 #include "graph_stepper.hpp"
+#include "hash64.hpp"
 #include "packing_svg.hpp"
 #include "run_file.hpp"
 #include "xdmf_writer.hpp"
@@ -105,20 +112,83 @@ double bulkAreaFraction(const World& w, double box_width) {
   return area / ((y1 - y0) * (x1 - x0));
 }
 
-DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions& opt) {
-  scene.validate();
-  prepareOutputDir(opt.out_dir);
-  World w = worldForScene(scene);
-  const double width = boxWidth(scene), height = boxHeight(scene);
-  const auto rod_shape = static_cast<std::uint32_t>(w.shapes.size() - 1);  // after the walls' shapes
-  Feeder feeder(feedSpec(scene, width, height), rod_shape);
-  feeder.feed(w, 0.0);
+namespace {
 
+std::atomic<int> received_signal{0};
+extern "C" void onStopSignal(int sig) { received_signal.store(sig, std::memory_order_relaxed); }
+
+// SIGINT and SIGTERM ask the run to stop at the next step boundary (checkpoint, then return); a
+// second one gets the default action, which is safe since checkpoints are renamed into place.
+class StopSignals {
+ public:
+  StopSignals() {
+    received_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = onStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESETHAND;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  int received() const { return received_signal.load(std::memory_order_relaxed); }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+std::string newRunId() {
+  std::random_device rd;
+  Hash64 h;
+  h.word(rd());
+  h.word(rd());
+  h.word(static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count()));
+  return hex64(h.finish());
+}
+
+// One deposition in progress: what a checkpoint restores.
+struct Session {
+  SceneConfig scene;
+  World world;
+  Feeder feeder;
+  RunProgress progress;
+  std::string out_dir;
+};
+
+Feeder feederFor(const SceneConfig& scene, const World& w) {
+  // The rod is the last shape, after the walls'.
+  return Feeder(feedSpec(scene, boxWidth(scene), boxHeight(scene)), static_cast<std::uint32_t>(w.shapes.size() - 1));
+}
+
+void finishOutputs(const Session& s, RunFile& out, DepositionResult& res) {
+  std::vector<XdmfSnapshot> snaps = out.snapshots();
+  snaps.push_back({"/final", s.world.time, static_cast<std::size_t>(s.world.particles.mobileCount())});
+  writeXdmf(res.xdmf_file, std::filesystem::path(res.run_file).filename().string(), snaps);
+  if (!s.scene.flag("output.picture")) {
+    res.picture_file.clear();
+    return;
+  }
+  SvgOptions so;
+  char title[160];
+  std::snprintf(title, sizeof title, "d = %g, Bo = %g, N = %d, t = %.2f s", s.scene.real("particles.aspect_ratio"),
+                s.scene.real("model.bond_number"), s.feeder.inserted(), s.world.time);
+  so.title = title;
+  writePackingSvg(s.world, res.picture_file, so);
+}
+
+// The deposition loop, from a fresh start or a checkpoint.
+DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& opt, bool fresh) {
+  World& w = s.world;
+  Feeder& feeder = s.feeder;
+  RunProgress& pr = s.progress;
+  const SceneConfig& scene = s.scene;
   DepositionResult res;
-  res.run_file = opt.out_dir + "/run.h5";
-  res.xdmf_file = opt.out_dir + "/run.xmf";
-  res.picture_file = opt.out_dir + "/packing.svg";
-  RunFile out(res.run_file, scene);
+  res.run_file = out.path();
+  res.xdmf_file = s.out_dir + "/run.xmf";
+  res.picture_file = s.out_dir + "/packing.svg";
 
   GraphOptions go;
   go.threads = opt.threads >= 0 ? opt.threads : static_cast<int>(scene.integer("run.threads"));
@@ -134,19 +204,44 @@ DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions
   const double progress_every = scene.real("output.progress_interval");
   const double orders = scene.real("stop.ke_orders");
   const double relax_cap = scene.real("stop.max_relax_time");
+  const auto max_steps = static_cast<std::uint64_t>(scene.integer("stop.max_steps"));
+  const auto checkpoint_steps = static_cast<std::uint64_t>(scene.integer("checkpoint.every_steps"));
+  const double checkpoint_wall = 60.0 * scene.real("checkpoint.every_minutes");
+  const int keep = static_cast<int>(scene.integer("checkpoint.keep"));
+  const std::string scene_toml = scene.toToml();
   const bool tty = isatty(fileno(stdout));
+  CheckpointFolder checkpoints(s.out_dir);
 
   const auto t0 = std::chrono::steady_clock::now();
-  auto last_progress = t0;
-  std::uint64_t steps_at_last_series = 0;
+  const double wall_before = pr.wall_seconds, time_before = w.time;
+  const auto wall_now = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto last_progress = t0, last_checkpoint = t0;
+  std::uint64_t steps_at_last_series = w.step;
   auto time_at_last_series = t0;
-  double feed_end_time = -1, ke_ref = -1, ke = 0, steps_per_s = 0;
+  double steps_per_s = 0;
+  const auto checkpoint = [&] {
+    stepper.syncWorld();
+    out.flush();
+    pr.feeder_inserted = feeder.inserted();
+    pr.feeder_random = feeder.randomState();
+    pr.wall_seconds = wall_now();
+    pr.series_rows = out.seriesRows();
+    pr.snapshots = out.snapshots().size();
+    res.checkpoint_file = checkpoints.write(w, pr, scene_toml, keep);
+    last_checkpoint = std::chrono::steady_clock::now();
+  };
+
   std::string stop;
-  out.writeSnapshot(w);
+  if (fresh) out.writeSnapshot(w);
+  const StopSignals signals;
   while (stop.empty()) {
+    if (signals.received()) {
+      res.signal = signals.received();
+      break;
+    }
     if (!feeder.done() && feeder.feed(w, w.time) > 0) stepper.particlesChanged();
     stepper.step();
-    if (feed_end_time < 0 && feeder.done()) feed_end_time = w.time;
+    if (pr.feed_end_time < 0 && feeder.done()) pr.feed_end_time = w.time;
 
     if (w.step % series_every == 0) {
       const auto now = std::chrono::steady_clock::now();
@@ -155,42 +250,47 @@ DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions
       steps_at_last_series = w.step;
       time_at_last_series = now;
       const int n = w.particles.mobileCount();
-      ke = n > 0 ? w.kineticEnergy() / n : 0;
-      out.appendSeries({w.time, double(feeder.inserted()), ke, double(stepper.lastStats().contacts),
+      pr.ke = n > 0 ? w.kineticEnergy() / n : 0;
+      out.appendSeries({w.time, double(feeder.inserted()), pr.ke, double(stepper.lastStats().contacts),
                         stepper.lastStats().max_overlap, steps_per_s});
-      if (feed_end_time >= 0) {
-        ke_ref = std::max(ke_ref, ke);  // the peak after the last insertion (late rods still fall)
+      if (pr.feed_end_time >= 0) {
+        pr.ke_ref = std::max(pr.ke_ref, pr.ke);  // the peak after the last insertion (late rods still fall)
         char why[160];
-        if (ke_ref > 0 && ke < ke_ref * std::pow(10.0, -orders)) {
+        if (pr.ke_ref > 0 && pr.ke < pr.ke_ref * std::pow(10.0, -orders)) {
           std::snprintf(why, sizeof why, "kinetic energy fell %g decades below its peak after the last insertion", orders);
           stop = why;
-        } else if (w.time - feed_end_time >= relax_cap) {
-          std::snprintf(why, sizeof why, "relaxation time cap of %g s reached (KE fell %.2f of %g decades)",
-                        relax_cap, ke_ref > 0 && ke > 0 ? std::log10(ke_ref / ke) : 0.0, orders);
+        } else if (w.time - pr.feed_end_time >= relax_cap) {
+          std::snprintf(why, sizeof why, "relaxation time cap of %g s reached (KE fell %.2f of %g decades)", relax_cap,
+                        pr.ke_ref > 0 && pr.ke > 0 ? std::log10(pr.ke_ref / pr.ke) : 0.0, orders);
           stop = why;
         }
       }
     }
     if (w.step % snapshot_every == 0) out.writeSnapshot(w);
+    if (max_steps > 0 && w.step >= max_steps && stop.empty())
+      stop = "step limit stop.max_steps = " + std::to_string(max_steps) + " reached";
+    if (checkpoint_steps > 0 && w.step % checkpoint_steps == 0 && stop.empty()) checkpoint();
 
-    if (!opt.quiet && (w.step & 255) == 0) {
+    if ((w.step & 255) == 0) {
       const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_progress).count() >= progress_every) {
+      if (checkpoint_wall > 0 && std::chrono::duration<double>(now - last_checkpoint).count() >= checkpoint_wall)
+        checkpoint();
+      if (!opt.quiet && std::chrono::duration<double>(now - last_progress).count() >= progress_every) {
         last_progress = now;
         const double wall = std::chrono::duration<double>(now - t0).count();
-        const double sim_rate = w.time / std::max(wall, 1e-9);  // simulated s per wall s
+        const double sim_rate = (w.time - time_before) / std::max(wall, 1e-9);  // simulated s per wall s
         char line[256];
-        if (feed_end_time < 0) {
+        if (pr.feed_end_time < 0) {
           const double eta = (double(total - feeder.inserted()) / scene.real("feed.rate")) / sim_rate;
           std::snprintf(line, sizeof line,
                         "feeding %d/%d rods  t = %.3f s  %.0f steps/s  feed ETA %s  KE/rod %.2e  max overlap/w %.1e",
-                        feeder.inserted(), total, w.time, steps_per_s, clock(eta).c_str(), ke,
+                        feeder.inserted(), total, w.time, steps_per_s, clock(eta).c_str(), pr.ke,
                         stepper.lastStats().max_overlap);
         } else {
           std::snprintf(line, sizeof line,
                         "relaxing %d rods  t = %.3f s  %.0f steps/s  KE/rod %.2e (%.2f of %g decades)  max overlap/w %.1e",
-                        feeder.inserted(), w.time, steps_per_s, ke,
-                        ke_ref > 0 && ke > 0 ? std::log10(ke_ref / ke) : 0.0, orders,
+                        feeder.inserted(), w.time, steps_per_s, pr.ke,
+                        pr.ke_ref > 0 && pr.ke > 0 ? std::log10(pr.ke_ref / pr.ke) : 0.0, orders,
                         stepper.lastStats().max_overlap);
         }
         std::printf(tty ? "\r%s\033[K" : "%s\n", line);
@@ -199,30 +299,121 @@ DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions
     }
   }
   if (!opt.quiet && tty) std::printf("\n");
-  stepper.syncWorld();
-  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.writeFinal(w, stop, res.wall_seconds);
-  std::vector<XdmfSnapshot> snaps = out.snapshots();
-  snaps.push_back({"/final", w.time, static_cast<std::size_t>(w.particles.mobileCount())});
-  writeXdmf(res.xdmf_file, std::filesystem::path(res.run_file).filename().string(), snaps);
-  if (scene.flag("output.picture")) {
-    SvgOptions so;
-    char title[160];
-    std::snprintf(title, sizeof title, "d = %g, Bo = %g, N = %d, t = %.2f s",
-                  scene.real("particles.aspect_ratio"), scene.real("model.bond_number"),
-                  feeder.inserted(), w.time);
-    so.title = title;
-    writePackingSvg(w, res.picture_file, so);
-  } else {
-    res.picture_file.clear();
+  if (res.signal == 0) {
+    stepper.syncWorld();
+    out.writeFinal(w, stop, wall_now());
   }
-  res.stop_reason = stop;
+  checkpoint();  // the end, or the interruption
+  if (res.signal == 0) finishOutputs(s, out, res);
+  else res.picture_file.clear();
+  res.wall_seconds = wall_now();
+  res.stop_reason = res.signal ? "interrupted by signal " + std::to_string(res.signal) : stop;
   res.steps = w.step;
   res.sim_time = w.time;
   res.inserted = feeder.inserted();
-  res.kinetic_energy_per_particle = ke;
-  res.area_fraction = bulkAreaFraction(w, width);
+  res.kinetic_energy_per_particle = pr.ke;
+  res.area_fraction = bulkAreaFraction(w, boxWidth(scene));
   return res;
+}
+
+std::string joined(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+}  // namespace
+
+DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions& opt) {
+  scene.validate();
+  prepareOutputDir(opt.out_dir);
+  World w = worldForScene(scene);
+  Session s{scene, w, feederFor(scene, w), RunProgress{}, opt.out_dir};
+  s.progress.run_id = newRunId();
+  s.feeder.feed(s.world, 0.0);
+  RunFile out(opt.out_dir + "/run.h5", scene, s.progress.run_id);
+  return continueRun(s, out, opt, true);
+}
+
+DepositionResult resumeDeposition(const std::string& path, const std::vector<std::string>& sets,
+                                  const DepositionOptions& opt) {
+  namespace fs = std::filesystem;
+  std::string run_dir;
+  std::vector<std::string> candidates;
+  if (fs::is_directory(path)) {
+    run_dir = path;
+    candidates = CheckpointFolder(run_dir).newestFirst();
+    if (candidates.empty())
+      throw ConfigError("resume: '" + path + "' holds no checkpoints (looked for " + path + "/checkpoints/step_*.h5)");
+  } else if (fs::is_regular_file(path)) {
+    candidates = {path};
+    run_dir = fs::path(path).parent_path().parent_path().string();  // RUN_DIR/checkpoints/FILE
+    if (run_dir.empty()) run_dir = ".";
+  } else {
+    throw ConfigError("resume: '" + path + "' is neither a run folder nor a checkpoint file");
+  }
+  const std::string run_path = run_dir + "/run.h5";
+  std::string run_id, run_problem;
+  try {
+    run_id = RunFile::runIdOf(run_path);
+  } catch (const std::exception& e) {
+    run_problem = e.what();
+  }
+
+  std::optional<Checkpoint> ck;
+  std::string used;
+  std::vector<std::string> problems;
+  for (const std::string& c : candidates) {
+    try {
+      Checkpoint k = readCheckpoint(c);
+      if (!run_id.empty() && k.progress.run_id != run_id)
+        throw CheckpointError("checkpoint '" + c + "': belongs to another run (run id " + k.progress.run_id +
+                              ", " + run_path + " has " + run_id + ")");
+      ck = std::move(k);
+      used = c;
+      break;
+    } catch (const CheckpointError& e) {
+      problems.push_back(e.what());
+      std::fprintf(stderr, "rods: warning: %s; trying an older checkpoint\n", e.what());
+    }
+  }
+  if (!ck) throw CheckpointError("resume: no usable checkpoint for '" + path + "':\n  " + joined(problems, "\n  "));
+
+  const SceneConfig stored = SceneConfig::fromString(ck->scene_toml, used + " (its stored scene)");
+  SceneConfig scene = stored;
+  for (const std::string& a : sets) scene.set(a);
+  const std::vector<std::string> diff = fixedKeyDifferences(stored, scene);
+  if (!diff.empty())
+    throw ConfigError("resume: physics settings cannot change on resume (only output.*, stop.*, checkpoint.* and "
+                      "run.threads may): " + joined(diff, "; "));
+
+  Session s{scene, std::move(ck->world), Feeder(FeedSpec{}, 0), ck->progress, run_dir};
+  s.feeder = feederFor(scene, s.world);
+  s.feeder.restore(s.progress.feeder_inserted, s.progress.feeder_random);
+  std::unique_ptr<RunFile> out;
+  if (run_problem.empty()) {
+    try {
+      out = std::make_unique<RunFile>(run_path, scene, s.progress.series_rows, s.progress.snapshots);
+    } catch (const std::exception& e) {
+      run_problem = e.what();
+    }
+  }
+  if (!out) {
+    // The simulation state is safe in the checkpoint; the damaged file keeps what it holds.
+    const std::string aside = run_path + ".damaged-step" + std::to_string(s.world.step);
+    std::error_code ec;
+    fs::rename(run_path, aside, ec);
+    std::fprintf(stderr, "rods: warning: run file unusable (%s)%s; a new run file continues from step %llu\n",
+                 run_problem.c_str(), ec ? "" : ("; moved to " + aside).c_str(),
+                 static_cast<unsigned long long>(s.world.step));
+    s.progress.series_rows = s.progress.snapshots = 0;
+    out = std::make_unique<RunFile>(run_path, scene, s.progress.run_id);
+  }
+  if (!opt.quiet)
+    std::printf("resuming from %s: step %llu, t = %.4f s, %d of %d rods inserted\n", used.c_str(),
+                static_cast<unsigned long long>(s.world.step), s.world.time, s.progress.feeder_inserted,
+                static_cast<int>(scene.integer("particles.count")));
+  return continueRun(s, *out, opt, !run_problem.empty());
 }
 
 }  // namespace rods

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "scene_config.hpp"
 #include "world.hpp"
@@ -19,6 +20,8 @@ struct DepositionOptions {
 
 struct DepositionResult {
   std::string stop_reason;
+  int signal = 0;              // SIGINT or SIGTERM when interrupted (0: ran to its stop)
+  std::string checkpoint_file; // the last checkpoint written (resume from it)
   std::uint64_t steps = 0;
   double sim_time = 0, wall_seconds = 0;
   int inserted = 0;
@@ -30,8 +33,17 @@ struct DepositionResult {
 // Builds the world of a scene: box walls, rod shape, model parameters (no particles yet).
 World worldForScene(const SceneConfig& scene);
 
-// Runs a deposition; throws ConfigError for a bad output folder before any work.
+// Runs a deposition; throws ConfigError for a bad output folder before any work. Checkpoints go
+// to OUT/checkpoints (periodically, on SIGINT/SIGTERM, at the end); a signal stops the run
+// cleanly with result.signal set.
 DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions& options);
+
+// Continues a run from a run folder (its newest good checkpoint; bad ones are reported and
+// skipped) or from one checkpoint file, appending to the run's file. `sets` may change output,
+// stop and checkpoint settings and run.threads; a physics key throws ConfigError listing what
+// differs. options.out_dir is ignored (the run's folder is used).
+DepositionResult resumeDeposition(const std::string& run_dir_or_checkpoint,
+                                  const std::vector<std::string>& sets, const DepositionOptions& options);
 
 // Area fraction of the bulk: rods whose centre lies between 0.2 and 0.8 of the deposit height
 // and more than one rod length from the side walls, over that region's area.

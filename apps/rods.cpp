@@ -1,16 +1,35 @@
 // rods: the command-line program. `rods deposit SCENE.toml` runs the paper's deposition protocol;
-// `rods info RUN.h5` summarises a run file.
+// `rods resume RUN_DIR` continues it from a checkpoint; `rods info RUN.h5` summarises a run file.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
 
+#include "checkpoint.hpp"
 #include "deposition_run.hpp"
 #include "hdf5_file.hpp"
 #include "run_file.hpp"
 #include "scene_config.hpp"
 
 namespace {
+
+// Prints the outcome; an interrupted run exits with 128 + the signal, as shells expect.
+int report(const rods::DepositionResult& r, const std::string& run) {
+  if (r.signal) {
+    std::printf("interrupted (signal %d) at step %llu, t = %.4f s: checkpoint %s\n"
+                "continue with: rods resume %s\n",
+                r.signal, static_cast<unsigned long long>(r.steps), r.sim_time, r.checkpoint_file.c_str(), run.c_str());
+    return 128 + r.signal;
+  }
+  std::printf("stopped: %s\n", r.stop_reason.c_str());
+  std::printf("%d rods, %llu steps, %.3f s simulated in %.1f s wall (%.3g particle-steps/s on average)\n",
+              r.inserted, static_cast<unsigned long long>(r.steps), r.sim_time, r.wall_seconds,
+              double(r.steps) * r.inserted / 2 / std::max(r.wall_seconds, 1e-9));
+  std::printf("final KE/rod %.3e, bulk area fraction %.4f\n", r.kinetic_energy_per_particle, r.area_fraction);
+  std::printf("wrote %s, %s%s%s; checkpoint %s\n", r.run_file.c_str(), r.xdmf_file.c_str(),
+              r.picture_file.empty() ? "" : ", ", r.picture_file.c_str(), r.checkpoint_file.c_str());
+  return 0;
+}
 
 int deposit(const std::string& scene_path, const std::vector<std::string>& sets, int threads,
             const std::string& out, bool quiet) {
@@ -26,15 +45,14 @@ int deposit(const std::string& scene_path, const std::vector<std::string>& sets,
               scene.real("model.friction"), scene.real("integration.dt"), scene.text("feed.mode").c_str(),
               scene.real("feed.rate"), out.c_str());
   std::fflush(stdout);
-  const rods::DepositionResult r = rods::runDeposition(scene, o);
-  std::printf("stopped: %s\n", r.stop_reason.c_str());
-  std::printf("%d rods, %llu steps, %.3f s simulated in %.1f s wall (%.3g particle-steps/s on average)\n",
-              r.inserted, static_cast<unsigned long long>(r.steps), r.sim_time, r.wall_seconds,
-              double(r.steps) * r.inserted / 2 / std::max(r.wall_seconds, 1e-9));
-  std::printf("final KE/rod %.3e, bulk area fraction %.4f\n", r.kinetic_energy_per_particle, r.area_fraction);
-  std::printf("wrote %s, %s%s%s\n", r.run_file.c_str(), r.xdmf_file.c_str(),
-              r.picture_file.empty() ? "" : ", ", r.picture_file.c_str());
-  return 0;
+  return report(rods::runDeposition(scene, o), out);
+}
+
+int resume(const std::string& path, const std::vector<std::string>& sets, int threads, bool quiet) {
+  rods::DepositionOptions o;
+  o.threads = threads;
+  o.quiet = quiet;
+  return report(rods::resumeDeposition(path, sets, o), path);
 }
 
 int info(const std::string& path) {
@@ -52,6 +70,12 @@ int info(const std::string& path) {
                 static_cast<long long>(f.attributeInt("/final", "count")), f.attributeReal("/final", "time"),
                 f.length("/final/contacts/key"), f.attributeText("/final", "stop_reason").c_str(),
                 f.attributeReal("/final", "wall_seconds"));
+    try {
+      std::printf("final step %lld, state hash %s\n", static_cast<long long>(f.attributeInt("/final", "step")),
+                  f.attributeText("/final", "state_hash").c_str());
+    } catch (const std::exception&) {
+      // files written before 0.3.0 have no state hash
+    }
   } else {
     std::printf("final: none (the run did not finish)\n");
   }
@@ -78,6 +102,17 @@ int main(int argc, char** argv) {
   dep->add_flag("--print-defaults", print_defaults, "print a complete annotated scene file and exit");
   dep->add_flag("--quiet", quiet, "no progress lines");
 
+  std::string resume_path;
+  std::vector<std::string> resume_sets;
+  int resume_threads = -1;
+  bool resume_quiet = false;
+  CLI::App* res = app.add_subcommand("resume", "continue an interrupted (or finished) run from its newest good checkpoint");
+  res->add_option("run", resume_path, "run folder (its checkpoints/) or one checkpoint file")->required();
+  res->add_option("--set", resume_sets, "change an output, stop or checkpoint key: section.key=value (repeatable)");
+  res->add_option("--threads", resume_threads, "worker threads (0: all cores; default: the scene's run.threads)")
+      ->check(CLI::Range(0, 4096));
+  res->add_flag("--quiet", resume_quiet, "no progress lines");
+
   std::string info_path;
   CLI::App* inf = app.add_subcommand("info", "summarise a run file");
   inf->add_option("file", info_path, "run file (HDF5)")->required();
@@ -91,7 +126,11 @@ int main(int argc, char** argv) {
       }
       return deposit(scene_path, sets, threads, out, quiet);
     }
+    if (*res) return resume(resume_path, resume_sets, resume_threads, resume_quiet);
     if (*inf) return info(info_path);
+  } catch (const rods::CheckpointError& e) {
+    std::cerr << "rods: error: " << e.what() << "\n";
+    return 3;
   } catch (const rods::ConfigError& e) {
     std::cerr << "rods: error: " << e.what() << "\n";
     return 2;

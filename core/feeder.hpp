@@ -4,6 +4,7 @@
 // or a fixed drop height above the current deposit (the impact speed depends on it: with a fixed
 // line, late rods hit the deposit slower than early ones).
 #include <cstdint>
+#include <string>
 
 #include "random.hpp"
 #include "world.hpp"
@@ -40,6 +41,12 @@ class Feeder {
   // something (0 when empty).
   double depositTop(const World& w) const;
   const FeedSpec& spec() const { return spec_; }
+  // What a checkpoint needs to continue the feed exactly: the count and the generator state.
+  std::string randomState() const { return rng_.state(); }
+  void restore(int inserted, const std::string& random_state) {
+    inserted_ = inserted;
+    rng_.setState(random_state);
+  }
 
  private:
   bool fits(const World& w, const Vec2& p0, const Vec2& p1) const;

@@ -3,6 +3,9 @@
 // std:: distributions are not, so uniform doubles are made from the raw bits here.
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace rods {
 
@@ -13,6 +16,18 @@ class Random {
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   std::mt19937_64& engine() { return engine_; }
+
+  // The engine's full state in the standard's text form (checkpoints).
+  std::string state() const {
+    std::ostringstream s;
+    s << engine_;
+    return s.str();
+  }
+  void setState(const std::string& text) {
+    std::istringstream s(text);
+    s >> engine_;
+    if (!s) throw std::invalid_argument("bad random generator state");
+  }
 
  private:
   std::mt19937_64 engine_;

@@ -127,12 +127,12 @@ std::string File::attributeText(const std::string& obj, const std::string& name)
 }
 
 void File::writeTyped(const std::string& p, hid_t mem_type, hid_t file_type, const void* data,
-                      std::size_t rows, std::size_t cols) {
+                      std::size_t rows, std::size_t cols, Layout layout) {
   const int rank = cols == 1 ? 1 : 2;
   const hsize_t dims[2] = {rows, cols};
   Handle space(H5Screate_simple(rank, dims, nullptr), H5Sclose);
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  if (rows > 0) {
+  if (rows > 0 && layout == Layout::Compressed) {
     const hsize_t chunk[2] = {std::min<hsize_t>(rows, 65536), cols};
     H5Pset_chunk(dcpl.get(), rank, chunk);
     H5Pset_shuffle(dcpl.get());
@@ -147,35 +147,24 @@ void File::writeTyped(const std::string& p, hid_t mem_type, hid_t file_type, con
     fail("cannot write dataset", p);
 }
 
-void File::writeReal(const std::string& p, const std::vector<double>& d, std::size_t cols) {
-  writeTyped(p, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, d.data(), d.size() / cols, cols);
-}
-void File::writeUInt32(const std::string& p, const std::vector<std::uint32_t>& d) {
-  writeTyped(p, H5T_NATIVE_UINT32, H5T_STD_U32LE, d.data(), d.size(), 1);
-}
-void File::writeUInt64(const std::string& p, const std::vector<std::uint64_t>& d) {
-  writeTyped(p, H5T_NATIVE_UINT64, H5T_STD_U64LE, d.data(), d.size(), 1);
-}
-
-namespace {
-template <class T>
-std::vector<T> readAll(hid_t file, const std::string& p, hid_t mem_type, const File& f) {
-  Handle ds(H5Dopen2(file, p.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!ds.valid()) throw std::runtime_error("HDF5 file '" + f.path() + "': no dataset '" + p + "'");
+void File::readTyped(const std::string& p, hid_t mem_type, void* data, std::size_t count) const {
+  Handle ds(H5Dopen2(file_.get(), p.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.valid()) fail("no dataset", p);
   Handle space(H5Dget_space(ds.get()), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  std::vector<T> out(static_cast<std::size_t>(n));
-  if (n > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
-    throw std::runtime_error("HDF5 file '" + f.path() + "': cannot read '" + p + "'");
-  return out;
+  if (n < 0 || static_cast<std::size_t>(n) != count)
+    fail("holds " + std::to_string(n) + " values where " + std::to_string(count) + " were expected in", p);
+  if (count > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot read", p);
 }
-}  // namespace
 
-std::vector<double> File::readReal(const std::string& p) const {
-  return readAll<double>(file_.get(), p, H5T_NATIVE_DOUBLE, *this);
+void File::remove(const std::string& p) {
+  if (H5Ldelete(file_.get(), p.c_str(), H5P_DEFAULT) < 0) fail("cannot delete", p);
 }
-std::vector<std::uint64_t> File::readUInt64(const std::string& p) const {
-  return readAll<std::uint64_t>(file_.get(), p, H5T_NATIVE_UINT64, *this);
+
+void File::resize(const std::string& p, std::size_t n) {
+  Handle ds(H5Dopen2(file_.get(), p.c_str(), H5P_DEFAULT), H5Dclose);
+  const hsize_t size[1] = {n};
+  if (!ds.valid() || H5Dset_extent(ds.get(), size) < 0) fail("cannot resize series", p);
 }
 
 void File::appendReal(const std::string& p, double v) {

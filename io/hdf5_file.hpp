@@ -28,6 +28,26 @@ class Handle {
   herr_t (*close_)(hid_t) = nullptr;
 };
 
+// How a dataset is stored: chunked + gzip (run files) or contiguous and raw (checkpoints: speed,
+// and byte offsets that tools can address).
+enum class Layout { Compressed, Contiguous };
+
+// HDF5 memory and file types of the element types used here.
+template <class T> hid_t memoryType();
+template <class T> hid_t fileType();
+template <> inline hid_t memoryType<double>() { return H5T_NATIVE_DOUBLE; }
+template <> inline hid_t fileType<double>() { return H5T_IEEE_F64LE; }
+template <> inline hid_t memoryType<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+template <> inline hid_t fileType<std::uint8_t>() { return H5T_STD_U8LE; }
+template <> inline hid_t memoryType<std::uint16_t>() { return H5T_NATIVE_UINT16; }
+template <> inline hid_t fileType<std::uint16_t>() { return H5T_STD_U16LE; }
+template <> inline hid_t memoryType<std::int32_t>() { return H5T_NATIVE_INT32; }
+template <> inline hid_t fileType<std::int32_t>() { return H5T_STD_I32LE; }
+template <> inline hid_t memoryType<std::uint32_t>() { return H5T_NATIVE_UINT32; }
+template <> inline hid_t fileType<std::uint32_t>() { return H5T_STD_U32LE; }
+template <> inline hid_t memoryType<std::uint64_t>() { return H5T_NATIVE_UINT64; }
+template <> inline hid_t fileType<std::uint64_t>() { return H5T_STD_U64LE; }
+
 class File {
  public:
   enum Mode { Create, ReadWrite, ReadOnly };
@@ -47,11 +67,31 @@ class File {
   std::string attributeText(const std::string& object, const std::string& name) const;
 
   // Chunked, gzip-compressed datasets of rows x cols (cols = 1: a 1D dataset).
-  void writeReal(const std::string& path, const std::vector<double>& data, std::size_t cols = 1);
-  void writeUInt32(const std::string& path, const std::vector<std::uint32_t>& data);
-  void writeUInt64(const std::string& path, const std::vector<std::uint64_t>& data);
-  std::vector<double> readReal(const std::string& path) const;
-  std::vector<std::uint64_t> readUInt64(const std::string& path) const;
+  void writeReal(const std::string& path, const std::vector<double>& data, std::size_t cols = 1) {
+    write(path, data, cols);
+  }
+  void writeUInt32(const std::string& path, const std::vector<std::uint32_t>& data) { write(path, data); }
+  void writeUInt64(const std::string& path, const std::vector<std::uint64_t>& data) { write(path, data); }
+  std::vector<double> readReal(const std::string& path) const { return read<double>(path); }
+  std::vector<std::uint64_t> readUInt64(const std::string& path) const { return read<std::uint64_t>(path); }
+  // Any element type above, rows x cols, either layout.
+  template <class T>
+  void write(const std::string& path, const std::vector<T>& data, std::size_t cols = 1,
+             Layout layout = Layout::Compressed) {
+    writeTyped(path, memoryType<T>(), fileType<T>(), data.data(), cols ? data.size() / cols : 0, cols, layout);
+  }
+  // Reads the whole dataset (converted to T), checking it holds `expected` elements if given.
+  template <class T>
+  std::vector<T> read(const std::string& path, std::size_t expected = npos) const {
+    std::vector<T> out(expected == npos ? length(path) : expected);
+    readTyped(path, memoryType<T>(), out.data(), out.size());
+    return out;
+  }
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  // Deletes a group or dataset (the space is not reclaimed).
+  void remove(const std::string& object_path);
+  // Shrinks or grows an extendible 1D series.
+  void resize(const std::string& path, std::size_t length);
   // Extendible 1D series: created empty on first append, then grown.
   void appendReal(const std::string& path, double v);
   std::size_t length(const std::string& path) const;
@@ -62,7 +102,8 @@ class File {
   void writeScalarAttribute(const std::string& object, const std::string& name, hid_t file_type,
                             hid_t mem_type, const void* data);
   void writeTyped(const std::string& path, hid_t mem_type, hid_t file_type, const void* data,
-                  std::size_t rows, std::size_t cols);
+                  std::size_t rows, std::size_t cols, Layout layout = Layout::Compressed);
+  void readTyped(const std::string& path, hid_t mem_type, void* data, std::size_t count) const;
   std::string path_;
   Handle file_;
 };

@@ -4,29 +4,72 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <iterator>
+#include <stdexcept>
 
 #include "feature_key.hpp"
+#include "hash64.hpp"
+#include "state_hash.hpp"
 
 namespace rods {
 
-RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path, h5::File::Create) {
+namespace {
+const char* kSeries[] = {"time", "inserted", "kinetic_energy", "contacts", "max_overlap", "steps_per_second"};
+}
+
+RunFile::RunFile(const std::string& path, const SceneConfig& scene, const std::string& run_id)
+    : file_(path, h5::File::Create) {
   file_.setAttribute("/", "program", std::string("rods"));
   file_.setAttribute("/", "version", std::string(kRodsVersion));
   const std::time_t now = std::time(nullptr);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   file_.setAttribute("/", "created", std::string(stamp));
+  file_.setAttribute("/", "run_id", run_id);
+  writeScene(scene);
+  file_.createGroup("/snapshots");
+  file_.createGroup("/series");
+  file_.flush();
+}
+
+RunFile::RunFile(const std::string& path, const SceneConfig& scene, std::size_t series_rows,
+                 std::size_t snapshots)
+    : file_(path, h5::File::ReadWrite), series_rows_(series_rows) {
+  writeScene(scene);
+  for (const char* name : kSeries) {
+    const std::string p = std::string("/series/") + name;
+    if (!file_.exists(p)) continue;
+    if (file_.length(p) < series_rows)
+      throw std::runtime_error("run file '" + path + "' holds fewer series rows than its checkpoint");
+    file_.resize(p, series_rows);
+  }
+  for (const std::string& name : file_.children("/snapshots")) {
+    const std::string g = "/snapshots/" + name;
+    if (snapshots_.size() < snapshots)
+      snapshots_.push_back({g, file_.attributeReal(g, "time"), static_cast<std::size_t>(file_.attributeInt(g, "count"))});
+    else
+      file_.remove(g);
+  }
+  if (snapshots_.size() < snapshots)
+    throw std::runtime_error("run file '" + path + "' holds fewer snapshots than its checkpoint");
+  if (file_.exists("/final")) file_.remove("/final");
+  file_.flush();
+}
+
+std::string RunFile::runIdOf(const std::string& path) {
+  const h5::File f(path, h5::File::ReadOnly);
+  return f.attributeText("/", "run_id");
+}
+
+void RunFile::writeScene(const SceneConfig& scene) {
   file_.setAttribute("/", "scene_toml", scene.toToml());
-  file_.createGroup("/scene");
+  if (!file_.exists("/scene")) file_.createGroup("/scene");
   for (const auto& [key, value] : scene.values()) {
     if (const auto* i = std::get_if<std::int64_t>(&value)) file_.setAttribute("/scene", key, *i);
     else if (const auto* d = std::get_if<double>(&value)) file_.setAttribute("/scene", key, *d);
     else if (const auto* b = std::get_if<bool>(&value)) file_.setAttribute("/scene", key, std::int64_t(*b));
     else file_.setAttribute("/scene", key, std::get<std::string>(value));
   }
-  file_.createGroup("/snapshots");
-  file_.createGroup("/series");
-  file_.flush();
 }
 
 void RunFile::writeParticles(const World& w, const std::string& g) {
@@ -69,18 +112,16 @@ void RunFile::writeSnapshot(const World& w) {
 }
 
 void RunFile::appendSeries(const SeriesRow& r) {
-  file_.appendReal("/series/time", r.time);
-  file_.appendReal("/series/inserted", r.inserted);
-  file_.appendReal("/series/kinetic_energy", r.kinetic_energy);
-  file_.appendReal("/series/contacts", r.contacts);
-  file_.appendReal("/series/max_overlap", r.max_overlap);
-  file_.appendReal("/series/steps_per_second", r.steps_per_second);
+  const double v[] = {r.time, r.inserted, r.kinetic_energy, r.contacts, r.max_overlap, r.steps_per_second};
+  for (std::size_t k = 0; k < std::size(kSeries); ++k) file_.appendReal(std::string("/series/") + kSeries[k], v[k]);
+  ++series_rows_;
 }
 
 void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds) {
   writeParticles(w, "/final");
   file_.setAttribute("/final", "stop_reason", stop_reason);
   file_.setAttribute("/final", "wall_seconds", wall_seconds);
+  file_.setAttribute("/final", "state_hash", hex64(stateHash(w)));
   const std::size_t n = w.contacts.size();
   std::vector<std::uint64_t> key(n);
   std::vector<std::uint32_t> a(n), b(n);

@@ -1,12 +1,12 @@
 #pragma once
 // The HDF5 file of one deposition run (layout in docs/output.md):
-//   /                 attrs: program, version, created; scene_toml (the effective scene)
+//   /                 attrs: program, version, created, run_id; scene_toml (the effective scene)
 //   /scene            attrs: every scene parameter
 //   /snapshots/NNNNNN attrs time, step, count; position (n x 2), velocity (n x 2), theta, omega,
 //                     aspect_ratio (n), id (n, uint32)
 //   /series/<name>    1D extendible: time, inserted, kinetic_energy, contacts, max_overlap,
 //                     steps_per_second
-//   /final            the last state (as a snapshot) plus /final/contacts: key, a, b (ids),
+//   /final            the last state (as a snapshot; attrs stop_reason, wall_seconds, state_hash) plus /final/contacts: key, a, b (ids),
 //                     normal (n x 2), point (n x 2), overlap, force (n x 2)
 #include <string>
 #include <vector>
@@ -18,7 +18,7 @@
 
 namespace rods {
 
-inline constexpr const char* kRodsVersion = "0.2.0";
+inline constexpr const char* kRodsVersion = "0.3.0";
 
 struct SeriesRow {
   double time, inserted, kinetic_energy, contacts, max_overlap, steps_per_second;
@@ -26,20 +26,30 @@ struct SeriesRow {
 
 class RunFile {
  public:
-  // Creates (truncates) the file and writes the scene.
-  RunFile(const std::string& path, const SceneConfig& scene);
+  // Creates (truncates) the file and writes the scene and the run's id.
+  RunFile(const std::string& path, const SceneConfig& scene, const std::string& run_id);
+  // Reopens the file of a resumed run and cuts it back to the checkpoint: series beyond
+  // `series_rows`, snapshots beyond `snapshots` and /final are removed (they were written after
+  // the checkpoint, and the resumed run writes them again). The scene (possibly with new output
+  // or stop settings) replaces the stored one.
+  RunFile(const std::string& path, const SceneConfig& scene, std::size_t series_rows, std::size_t snapshots);
+  // The run id stored in an existing run file (throws if the file cannot be read).
+  static std::string runIdOf(const std::string& path);
   void writeSnapshot(const World& w);
   void appendSeries(const SeriesRow& row);
   // The final state with its contacts (world.contacts must be current) and the stop reason.
   void writeFinal(const World& w, const std::string& stop_reason, double wall_seconds);
   void flush() { file_.flush(); }
+  std::size_t seriesRows() const { return series_rows_; }
   const std::vector<XdmfSnapshot>& snapshots() const { return snapshots_; }
   const std::string& path() const { return file_.path(); }
 
  private:
   void writeParticles(const World& w, const std::string& group);
+  void writeScene(const SceneConfig& scene);
   h5::File file_;
   std::vector<XdmfSnapshot> snapshots_;
+  std::size_t series_rows_ = 0;
 };
 
 }  // namespace rods

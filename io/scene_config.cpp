@@ -40,6 +40,10 @@ std::vector<ParamSpec> makeTable() {
       {"feed.max_spin", 2.0, "initial angular velocity uniform in [-max_spin, max_spin]", 0, inf},
       {"stop.ke_orders", 4.0, "relax until KE/rod fell this many decades below its peak after the last insertion", 0, 30, true},
       {"stop.max_relax_time", 5.0, "cap on the relaxation after the last insertion (s)", 0, inf, true},
+      {"stop.max_steps", I{0}, "stop after this many time steps in all (0: no limit)", 0, 9.2e18},
+      {"checkpoint.every_minutes", 10.0, "wall-clock minutes between checkpoints (0: none by time)", 0, inf},
+      {"checkpoint.every_steps", I{0}, "time steps between checkpoints (0: none by count)", 0, 9.2e18},
+      {"checkpoint.keep", I{3}, "newest checkpoints kept in OUT/checkpoints (older ones are deleted)", 1, 1000},
       {"output.snapshot_interval", 0.5, "simulated seconds between snapshots", 0, inf, true},
       {"output.series_interval", 0.01, "simulated seconds between time-series rows", 0, inf, true},
       {"output.progress_interval", 2.0, "wall seconds between progress lines", 0, inf, true},
@@ -253,6 +257,21 @@ void SceneConfig::validate() const {
     throw ConfigError("feed.insert_height = " + show(values_.at("feed.insert_height")) +
                       " is above box.height = " + show(values_.at("box.height")));
   }
+}
+
+bool changeableOnResume(const std::string& key) {
+  const std::string section = key.substr(0, key.find('.'));
+  return section == "output" || section == "stop" || section == "checkpoint" || key == "run.threads";
+}
+
+std::vector<std::string> fixedKeyDifferences(const SceneConfig& before, const SceneConfig& after) {
+  std::vector<std::string> out;
+  for (const ParamSpec& p : sceneParameters()) {
+    const ConfigValue& a = before.values().at(p.key);
+    const ConfigValue& b = after.values().at(p.key);
+    if (!changeableOnResume(p.key) && a != b) out.push_back(p.key + ": " + show(a) + " -> " + show(b));
+  }
+  return out;
 }
 
 std::string SceneConfig::toToml() const {

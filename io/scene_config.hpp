@@ -61,6 +61,12 @@ class SceneConfig {
   std::map<std::string, ConfigValue> values_;
 };
 
+// Keys a resumed run may change: output, stopping and checkpoint settings and the thread count.
+// Everything else (model, particles, box, feed, integration, seed) defines the physics.
+bool changeableOnResume(const std::string& key);
+// "key: old -> new" for every physics key that differs.
+std::vector<std::string> fixedKeyDifferences(const SceneConfig& before, const SceneConfig& after);
+
 // The annotated complete defaults file.
 std::string annotatedDefaults();
 

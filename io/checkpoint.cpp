@@ -1,0 +1,246 @@
+#include "checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cereal/archives/portable_binary.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include "hash64.hpp"
+#include "hdf5_file.hpp"
+#include "run_file.hpp"
+#include "state_hash.hpp"
+#include "world_archive.hpp"
+
+namespace rods {
+
+template <class Archive>
+void serialize(Archive& ar, RunProgress& p) {
+  ar(p.run_id, p.feeder_inserted, p.feeder_random, p.feed_end_time, p.ke_ref, p.ke, p.wall_seconds,
+     p.series_rows, p.snapshots);
+}
+
+namespace {
+
+constexpr const char* kFormatName = "rods-checkpoint";
+constexpr int kContactValues = 11;  // nx ny px py delta xi_x xi_y fx fy tau_a tau_b
+
+// Writes (or reads) the datasets in one fixed order and hashes exactly the bytes they hold.
+struct Writer {
+  h5::File& f;
+  Hash64& hash;
+  template <class T>
+  void put(const std::string& path, const std::vector<T>& v, std::size_t cols = 1) {
+    hash.bytes(v.data(), v.size() * sizeof(T));
+    f.write(path, v, cols, h5::Layout::Contiguous);
+  }
+};
+
+struct Reader {
+  const h5::File& f;
+  Hash64& hash;
+  template <class T>
+  std::vector<T> get(const std::string& path, std::size_t count) {
+    std::vector<T> v = f.read<T>(path, count);
+    hash.bytes(v.data(), v.size() * sizeof(T));
+    return v;
+  }
+};
+
+std::vector<double> joinColumns(const GearColumns& c) {
+  std::vector<double> out;
+  out.reserve(kGearOrder * c[0].size());
+  for (const auto& col : c) out.insert(out.end(), col.begin(), col.end());
+  return out;
+}
+
+void splitColumns(const std::vector<double>& v, std::size_t n, GearColumns& c) {
+  for (int k = 0; k < kGearOrder; ++k) c[k].assign(v.begin() + k * n, v.begin() + (k + 1) * n);
+}
+
+void fsyncPath(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) throw CheckpointError("checkpoint '" + path + "': cannot open for fsync");
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw CheckpointError("checkpoint '" + path + "': fsync failed");
+}
+
+std::uint64_t stepOfName(const std::filesystem::path& p) {
+  const std::string s = p.filename().string();  // step_<digits>.h5
+  return std::strtoull(s.c_str() + 5, nullptr, 10);
+}
+
+}  // namespace
+
+void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
+                     const std::string& scene_toml) {
+  const std::string tmp = path + ".tmp";
+  const ParticleStore& p = w.particles;
+  Hash64 hash;
+  {
+    h5::File f(tmp, h5::File::Create);
+    std::ostringstream graph(std::ios::binary);
+    {
+      cereal::PortableBinaryOutputArchive ar(graph);
+      ar(w.params, w.integrator, w.gear_c0, w.shapes, p.first_mobile, w.step, w.time, progress);
+    }
+    const std::string g = graph.str();
+    Writer out{f, hash};
+    out.put("/object_graph", std::vector<std::uint8_t>(g.begin(), g.end()));
+    out.put("/particles/id", p.id);
+    out.put("/particles/shape", p.shape);
+    out.put("/particles/inv_mass", p.inv_mass);
+    out.put("/particles/inv_inertia", p.inv_inertia);
+    out.put("/particles/mass", p.mass);
+    out.put("/particles/x", joinColumns(p.x), p.x[0].size());
+    out.put("/particles/y", joinColumns(p.y), p.y[0].size());
+    out.put("/particles/theta", joinColumns(p.th), p.th[0].size());
+    out.put("/particles/contact_count", p.contact_count);
+    out.put("/particles/index_of_id", w.index_of_id);
+    const std::size_t m = w.contacts.size();
+    std::vector<std::uint64_t> key(m);
+    std::vector<std::int32_t> a(m), b(m);
+    std::vector<double> values(kContactValues * m);
+    for (std::size_t k = 0; k < m; ++k) {
+      const Contact& ct = w.contacts[k];
+      key[k] = ct.key;
+      a[k] = ct.a;
+      b[k] = ct.b;
+      const double v[kContactValues] = {ct.nx, ct.ny, ct.px, ct.py, ct.delta, ct.xi_x,
+                                        ct.xi_y, ct.fx, ct.fy, ct.tau_a, ct.tau_b};
+      std::copy(v, v + kContactValues, values.begin() + kContactValues * k);
+    }
+    out.put("/contacts/key", key);
+    out.put("/contacts/a", a);
+    out.put("/contacts/b", b);
+    out.put("/contacts/values", values, kContactValues);
+    f.setAttribute("/", "format", std::string(kFormatName));
+    f.setAttribute("/", "format_version", kCheckpointFormat);
+    f.setAttribute("/", "rods_version", std::string(kRodsVersion));
+    f.setAttribute("/", "run_id", progress.run_id);
+    f.setAttribute("/", "step", static_cast<std::int64_t>(w.step));
+    f.setAttribute("/", "time", w.time);
+    f.setAttribute("/", "particles", static_cast<std::int64_t>(p.size()));
+    f.setAttribute("/", "contacts", static_cast<std::int64_t>(m));
+    f.setAttribute("/", "scene_toml", scene_toml);
+    f.setAttribute("/", "state_hash", hex64(stateHash(w)));
+    hash.bytes(scene_toml.data(), scene_toml.size());
+    f.setAttribute("/", "checksum", hex64(hash.finish()));
+    // For the crash tests only: hold the half-written file open so that a kill lands mid-write.
+    if (const char* stall = std::getenv("RODS_CHECKPOINT_STALL_SECONDS"))
+      std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(stall)));
+  }
+  fsyncPath(tmp, O_RDONLY);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw CheckpointError("checkpoint '" + path + "': cannot rename " + tmp + " into place");
+  fsyncPath(std::filesystem::path(path).parent_path().string(), O_RDONLY | O_DIRECTORY);
+}
+
+Checkpoint readCheckpoint(const std::string& path) {
+  const auto fail = [&](const std::string& problem) -> CheckpointError {
+    return CheckpointError("checkpoint '" + path + "': " + problem);
+  };
+  if (!std::filesystem::is_regular_file(path)) throw fail("no such file");
+  std::unique_ptr<h5::File> file;
+  try {
+    file = std::make_unique<h5::File>(path, h5::File::ReadOnly);
+  } catch (const std::exception&) {
+    throw fail("not a readable HDF5 file (truncated or damaged)");
+  }
+  const h5::File& f = *file;
+  Checkpoint c;
+  try {
+    if (!f.exists("/object_graph") || f.attributeText("/", "format") != kFormatName)
+      throw fail("not a rods checkpoint");
+  } catch (const CheckpointError&) {
+    throw;
+  } catch (const std::exception&) {
+    throw fail("not a rods checkpoint");
+  }
+  const std::int64_t version = f.attributeInt("/", "format_version");
+  if (version != kCheckpointFormat)
+    throw fail("format version " + std::to_string(version) + ", this rods (" + kRodsVersion +
+               ") reads version " + std::to_string(kCheckpointFormat));
+  Hash64 hash;
+  try {
+    Reader in{f, hash};
+    const std::vector<std::uint8_t> g = in.get<std::uint8_t>("/object_graph", f.length("/object_graph"));
+    World& w = c.world;
+    ParticleStore& p = w.particles;
+    {
+      std::istringstream graph(std::string(g.begin(), g.end()), std::ios::binary);
+      cereal::PortableBinaryInputArchive ar(graph);
+      ar(w.params, w.integrator, w.gear_c0, w.shapes, p.first_mobile, w.step, w.time, c.progress);
+    }
+    const auto n = static_cast<std::size_t>(f.attributeInt("/", "particles"));
+    const auto m = static_cast<std::size_t>(f.attributeInt("/", "contacts"));
+    p.id = in.get<std::uint32_t>("/particles/id", n);
+    p.shape = in.get<std::uint32_t>("/particles/shape", n);
+    p.inv_mass = in.get<double>("/particles/inv_mass", n);
+    p.inv_inertia = in.get<double>("/particles/inv_inertia", n);
+    p.mass = in.get<double>("/particles/mass", n);
+    splitColumns(in.get<double>("/particles/x", kGearOrder * n), n, p.x);
+    splitColumns(in.get<double>("/particles/y", kGearOrder * n), n, p.y);
+    splitColumns(in.get<double>("/particles/theta", kGearOrder * n), n, p.th);
+    p.contact_count = in.get<std::uint16_t>("/particles/contact_count", n);
+    w.index_of_id = in.get<std::int32_t>("/particles/index_of_id", f.length("/particles/index_of_id"));
+    const auto key = in.get<std::uint64_t>("/contacts/key", m);
+    const auto a = in.get<std::int32_t>("/contacts/a", m);
+    const auto b = in.get<std::int32_t>("/contacts/b", m);
+    const auto values = in.get<double>("/contacts/values", kContactValues * m);
+    w.contacts.resize(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      const double* v = values.data() + kContactValues * k;
+      w.contacts[k] = Contact{key[k], a[k], b[k], v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
+    }
+    const std::vector<double> forces(n, 0.0);
+    p.fx = p.fy = p.tau = forces;
+    c.scene_toml = f.attributeText("/", "scene_toml");
+    hash.bytes(c.scene_toml.data(), c.scene_toml.size());
+  } catch (const std::exception& e) {
+    throw fail(std::string("damaged: ") + e.what());
+  }
+  const std::string stored = f.attributeText("/", "checksum");
+  if (stored != hex64(hash.finish()))
+    throw fail("checksum mismatch (stored " + stored + ", content hashes to " + hex64(hash.finish()) +
+               "): the file is damaged");
+  return c;
+}
+
+CheckpointFolder::CheckpointFolder(const std::string& run_dir) : dir_(run_dir + "/checkpoints") {}
+
+std::string CheckpointFolder::write(const World& w, const RunProgress& progress,
+                                    const std::string& scene_toml, int keep) {
+  std::filesystem::create_directories(dir_);
+  char name[48];
+  std::snprintf(name, sizeof name, "/step_%012llu.h5", static_cast<unsigned long long>(w.step));
+  const std::string path = dir_ + name;
+  writeCheckpoint(path, w, progress, scene_toml);
+  std::error_code ec;
+  const std::vector<std::string> all = newestFirst();
+  for (std::size_t k = static_cast<std::size_t>(std::max(keep, 1)); k < all.size(); ++k)
+    std::filesystem::remove(all[k], ec);
+  for (const auto& e : std::filesystem::directory_iterator(dir_, ec))
+    if (e.path().extension() == ".tmp") std::filesystem::remove(e.path(), ec);  // killed writes
+  return path;
+}
+
+std::vector<std::string> CheckpointFolder::newestFirst() const {
+  std::vector<std::filesystem::path> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
+    const std::string s = e.path().filename().string();
+    if (s.rfind("step_", 0) == 0 && e.path().extension() == ".h5") found.push_back(e.path());
+  }
+  std::sort(found.begin(), found.end(), [](const auto& x, const auto& y) { return stepOfName(x) > stepOfName(y); });
+  return {found.begin(), found.end()};
+}
+
+}  // namespace rods

@@ -1,0 +1,64 @@
+#pragma once
+// Checkpoints: everything a deposition needs to continue as if it had never stopped, in one HDF5
+// file (layout in docs/output.md). The small object graph (model, shapes, clock, feeder and output
+// bookkeeping) is a cereal portable-binary blob; the bulk arrays (every Gear value, the contact
+// cache with its springs) are plain HDF5 datasets, so h5py reads them too. A 64-bit checksum over
+// all of it is verified on load. Files are written to FILE.tmp, fsynced and renamed, so a crash
+// at any moment leaves either the old or the new checkpoint, never a half-written one.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "world.hpp"
+
+namespace rods {
+
+inline constexpr std::int64_t kCheckpointFormat = 1;
+
+// What a deposition carries besides the world, and where its output file stood.
+struct RunProgress {
+  std::string run_id;              // ties checkpoints to their run file
+  int feeder_inserted = 0;
+  std::string feeder_random;       // generator state (std::mt19937_64 text form)
+  double feed_end_time = -1;       // time of the last insertion (-1: still feeding)
+  double ke_ref = -1;              // peak KE/rod after the last insertion
+  double ke = 0;                   // KE/rod at the last series row
+  double wall_seconds = 0;         // wall time of all sessions up to the checkpoint
+  std::uint64_t series_rows = 0;   // rows of /series written up to the checkpoint
+  std::uint64_t snapshots = 0;     // snapshots written up to the checkpoint
+};
+
+struct Checkpoint {
+  std::string scene_toml;
+  World world;       // with world.contacts current (GraphStepper::syncWorld)
+  RunProgress progress;
+};
+
+// A checkpoint that cannot be used; the message names the file and the problem.
+struct CheckpointError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// `w.contacts` must be current (GraphStepper::syncWorld).
+void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
+                     const std::string& scene_toml);
+// Reads and verifies format, version and checksum; throws CheckpointError.
+Checkpoint readCheckpoint(const std::string& path);
+
+// The checkpoints of a run folder: RUN_DIR/checkpoints/step_<step>.h5, the newest `keep` kept.
+class CheckpointFolder {
+ public:
+  explicit CheckpointFolder(const std::string& run_dir);
+  // Writes the checkpoint of w.step, deletes the oldest beyond `keep` and stale temporary files
+  // (left by a killed write); returns the path.
+  std::string write(const World& w, const RunProgress& progress, const std::string& scene_toml, int keep);
+  // Checkpoint files, newest (highest step) first.
+  std::vector<std::string> newestFirst() const;
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+};
+
+}  // namespace rods
