@@ -6,3 +6,8 @@ foreach(b bench_step bench_kernels)
   target_include_directories(${b} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${b} PRIVATE RODS_BED_CACHE_DIR="${RODS_BED_CACHE_DIR}")
 endforeach()
+
+# The accuracy-versus-cost study (issue 7).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/CMakeLists.txt)
+  add_subdirectory(accuracy)
+endif()

@@ -3,3 +3,8 @@ add_library(rods_core
   serial_stepper.cpp state_hash.cpp drop_scene.cpp packed_bed.cpp feeder.cpp)
 target_include_directories(rods_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rods_core PUBLIC Eigen3::Eigen)
+
+# Analysis kernels of the paper's measurements (issue 6).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
+  add_subdirectory(analysis)
+endif()

@@ -32,3 +32,8 @@ endforeach()
 add_test(NAME rods_cli_tiny_run
          COMMAND ${CMAKE_COMMAND} -DRODS=$<TARGET_FILE:rods> -DSRC=${CMAKE_SOURCE_DIR}
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-run -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+
+# Tests of the analysis kernels.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
+  add_subdirectory(analysis)
+endif()
