@@ -393,7 +393,11 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
   std::unique_ptr<RunFile> out;
   if (run_problem.empty()) {
     try {
-      out = std::make_unique<RunFile>(run_path, scene, s.progress.series_rows, s.progress.snapshots);
+      const std::string lost = RunFile::rebuildForResume(run_path, s.progress.series_rows, s.progress.snapshots);
+      if (!lost.empty())
+        std::fprintf(stderr, "rods: warning: %s was damaged by the interruption; not recovered: %s (the old file is "
+                     "kept as %s.damaged)\n", run_path.c_str(), lost.c_str(), run_path.c_str());
+      out = std::make_unique<RunFile>(run_path, scene);
     } catch (const std::exception& e) {
       run_problem = e.what();
     }

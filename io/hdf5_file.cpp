@@ -157,17 +157,13 @@ void File::readTyped(const std::string& p, hid_t mem_type, void* data, std::size
   if (count > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot read", p);
 }
 
-void File::remove(const std::string& p) {
-  if (H5Ldelete(file_.get(), p.c_str(), H5P_DEFAULT) < 0) fail("cannot delete", p);
+void File::copyFrom(const File& source, const std::string& p) {
+  if (H5Ocopy(source.id(), p.c_str(), file_.get(), p.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
+    fail("cannot copy from " + source.path(), p);
 }
 
-void File::resize(const std::string& p, std::size_t n) {
-  Handle ds(H5Dopen2(file_.get(), p.c_str(), H5P_DEFAULT), H5Dclose);
-  const hsize_t size[1] = {n};
-  if (!ds.valid() || H5Dset_extent(ds.get(), size) < 0) fail("cannot resize series", p);
-}
-
-void File::appendReal(const std::string& p, double v) {
+void File::appendReal(const std::string& p, const std::vector<double>& values) {
+  if (values.empty()) return;
   if (!exists(p)) {
     const hsize_t dims[1] = {0}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {1024};
     Handle space(H5Screate_simple(1, dims, maxdims), H5Sclose);
@@ -184,13 +180,13 @@ void File::appendReal(const std::string& p, double v) {
   Handle space(H5Dget_space(ds.get()), H5Sclose);
   hsize_t n = 0;
   H5Sget_simple_extent_dims(space.get(), &n, nullptr);
-  const hsize_t new_size[1] = {n + 1};
+  const hsize_t new_size[1] = {n + values.size()};
   if (H5Dset_extent(ds.get(), new_size) < 0) fail("cannot extend series", p);
   Handle fspace(H5Dget_space(ds.get()), H5Sclose);
-  const hsize_t start[1] = {n}, count[1] = {1};
+  const hsize_t start[1] = {n}, count[1] = {values.size()};
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
   Handle mspace(H5Screate_simple(1, count, nullptr), H5Sclose);
-  if (H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, &v) < 0)
+  if (H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, values.data()) < 0)
     fail("cannot append to series", p);
 }
 

@@ -88,12 +88,10 @@ class File {
     return out;
   }
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
-  // Deletes a group or dataset (the space is not reclaimed).
-  void remove(const std::string& object_path);
-  // Shrinks or grows an extendible 1D series.
-  void resize(const std::string& path, std::size_t length);
   // Extendible 1D series: created empty on first append, then grown.
-  void appendReal(const std::string& path, double v);
+  void appendReal(const std::string& path, const std::vector<double>& values);
+  // Copies a group or dataset (with everything below it) from another file.
+  void copyFrom(const File& source, const std::string& object_path);
   std::size_t length(const std::string& path) const;
   std::vector<std::string> children(const std::string& group) const;
 

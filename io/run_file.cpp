@@ -32,28 +32,53 @@ RunFile::RunFile(const std::string& path, const SceneConfig& scene, const std::s
   file_.flush();
 }
 
-RunFile::RunFile(const std::string& path, const SceneConfig& scene, std::size_t series_rows,
-                 std::size_t snapshots)
-    : file_(path, h5::File::ReadWrite), series_rows_(series_rows) {
+RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path, h5::File::ReadWrite) {
   writeScene(scene);
-  for (const char* name : kSeries) {
-    const std::string p = std::string("/series/") + name;
-    if (!file_.exists(p)) continue;
-    if (file_.length(p) < series_rows)
-      throw std::runtime_error("run file '" + path + "' holds fewer series rows than its checkpoint");
-    file_.resize(p, series_rows);
-  }
   for (const std::string& name : file_.children("/snapshots")) {
     const std::string g = "/snapshots/" + name;
-    if (snapshots_.size() < snapshots)
-      snapshots_.push_back({g, file_.attributeReal(g, "time"), static_cast<std::size_t>(file_.attributeInt(g, "count"))});
-    else
-      file_.remove(g);
+    snapshots_.push_back({g, file_.attributeReal(g, "time"), static_cast<std::size_t>(file_.attributeInt(g, "count"))});
   }
-  if (snapshots_.size() < snapshots)
-    throw std::runtime_error("run file '" + path + "' holds fewer snapshots than its checkpoint");
-  if (file_.exists("/final")) file_.remove("/final");
+  series_rows_ = file_.exists("/series/time") ? file_.length("/series/time") : 0;
   file_.flush();
+}
+
+std::string RunFile::rebuildForResume(const std::string& path, std::size_t series_rows, std::size_t snapshots) {
+  const std::string tmp = path + ".rebuild";
+  std::string lost;
+  {
+    const h5::File old(path, h5::File::ReadOnly);
+    h5::File fresh(tmp, h5::File::Create);
+    for (const char* a : {"program", "version", "created", "run_id"})
+      fresh.setAttribute("/", a, old.attributeText("/", a));
+    fresh.createGroup("/series");
+    fresh.createGroup("/snapshots");
+    fresh.copyFrom(old, "/scene");
+    for (std::size_t k = 0; k < snapshots && lost.empty(); ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/snapshots/%06zu", k);
+      try {
+        fresh.copyFrom(old, name);
+      } catch (const std::exception& e) {
+        lost = "snapshots from " + std::string(name) + " on (" + e.what() + ")";
+      }
+    }
+    try {
+      std::vector<std::vector<double>> columns;
+      for (const char* s : kSeries) {
+        std::vector<double> v = old.readReal(std::string("/series/") + s);
+        if (v.size() < series_rows) throw std::runtime_error("only " + std::to_string(v.size()) + " rows of " + s);
+        v.resize(series_rows);
+        columns.push_back(std::move(v));
+      }
+      for (std::size_t k = 0; k < columns.size(); ++k) fresh.appendReal(std::string("/series/") + kSeries[k], columns[k]);
+    } catch (const std::exception& e) {
+      lost += (lost.empty() ? "" : "; ") + std::string("the time series (") + e.what() + ")";
+    }
+  }
+  if (!lost.empty()) std::rename(path.c_str(), (path + ".damaged").c_str());  // keep what it holds
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("cannot replace run file '" + path + "' by its rebuilt copy " + tmp);
+  return lost;
 }
 
 std::string RunFile::runIdOf(const std::string& path) {
@@ -108,13 +133,28 @@ void RunFile::writeSnapshot(const World& w) {
   std::snprintf(name, sizeof name, "/snapshots/%06zu", snapshots_.size());
   writeParticles(w, name);
   snapshots_.push_back({name, w.time, static_cast<std::size_t>(w.particles.mobileCount())});
-  file_.flush();
+  flush();
 }
 
-void RunFile::appendSeries(const SeriesRow& r) {
-  const double v[] = {r.time, r.inserted, r.kinetic_energy, r.contacts, r.max_overlap, r.steps_per_second};
-  for (std::size_t k = 0; k < std::size(kSeries); ++k) file_.appendReal(std::string("/series/") + kSeries[k], v[k]);
-  ++series_rows_;
+void RunFile::appendSeries(const SeriesRow& r) { pending_.push_back(r); }
+
+void RunFile::writePendingSeries() {
+  if (pending_.empty()) return;
+  double SeriesRow::*const members[] = {&SeriesRow::time, &SeriesRow::inserted, &SeriesRow::kinetic_energy,
+                                        &SeriesRow::contacts, &SeriesRow::max_overlap, &SeriesRow::steps_per_second};
+  static_assert(std::size(members) == std::size(kSeries));
+  std::vector<double> column(pending_.size());
+  for (std::size_t k = 0; k < std::size(kSeries); ++k) {
+    for (std::size_t r = 0; r < pending_.size(); ++r) column[r] = pending_[r].*members[k];
+    file_.appendReal(std::string("/series/") + kSeries[k], column);
+  }
+  series_rows_ += pending_.size();
+  pending_.clear();
+}
+
+void RunFile::flush() {
+  writePendingSeries();
+  file_.flush();
 }
 
 void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds) {
@@ -158,7 +198,7 @@ void RunFile::writeFinal(const World& w, const std::string& stop_reason, double 
   }
   file_.writeReal("/final/walls/endpoints", ends, 4);
   file_.writeReal("/final/walls/radius", radius);
-  file_.flush();
+  flush();
 }
 
 }  // namespace rods

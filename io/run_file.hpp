@@ -28,28 +28,35 @@ class RunFile {
  public:
   // Creates (truncates) the file and writes the scene and the run's id.
   RunFile(const std::string& path, const SceneConfig& scene, const std::string& run_id);
-  // Reopens the file of a resumed run and cuts it back to the checkpoint: series beyond
-  // `series_rows`, snapshots beyond `snapshots` and /final are removed (they were written after
-  // the checkpoint, and the resumed run writes them again). The scene (possibly with new output
-  // or stop settings) replaces the stored one.
-  RunFile(const std::string& path, const SceneConfig& scene, std::size_t series_rows, std::size_t snapshots);
+  // Reopens the file of a resumed run (after rebuildForResume). The scene, possibly with new
+  // output or stop settings, replaces the stored one.
+  RunFile(const std::string& path, const SceneConfig& scene);
+  // Cuts the file of a resumed run back to its checkpoint: copies the first `series_rows` series
+  // rows and `snapshots` snapshots into a fresh file that replaces it (what came after the
+  // checkpoint is written again by the resumed run). A file killed mid-write may have damaged
+  // metadata, so nothing is modified in place. Returns what could not be copied (empty: all of
+  // it; otherwise the old file is kept as PATH.damaged); throws if it cannot be opened at all.
+  static std::string rebuildForResume(const std::string& path, std::size_t series_rows, std::size_t snapshots);
   // The run id stored in an existing run file (throws if the file cannot be read).
   static std::string runIdOf(const std::string& path);
   void writeSnapshot(const World& w);
+  // Rows are buffered and written with the next snapshot, flush or final state.
   void appendSeries(const SeriesRow& row);
   // The final state with its contacts (world.contacts must be current) and the stop reason.
   void writeFinal(const World& w, const std::string& stop_reason, double wall_seconds);
-  void flush() { file_.flush(); }
-  std::size_t seriesRows() const { return series_rows_; }
+  void flush();
+  std::size_t seriesRows() const { return series_rows_ + pending_.size(); }
   const std::vector<XdmfSnapshot>& snapshots() const { return snapshots_; }
   const std::string& path() const { return file_.path(); }
 
  private:
   void writeParticles(const World& w, const std::string& group);
   void writeScene(const SceneConfig& scene);
+  void writePendingSeries();
   h5::File file_;
   std::vector<XdmfSnapshot> snapshots_;
-  std::size_t series_rows_ = 0;
+  std::size_t series_rows_ = 0;     // rows in the file
+  std::vector<SeriesRow> pending_;  // rows not written yet
 };
 
 }  // namespace rods

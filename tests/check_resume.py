@@ -1,0 +1,110 @@
+"""`rods resume` across processes: SIGINT, kill -9 during a run and kill -9 during a checkpoint
+write all leave a run that resumes to the bit-identical final state of an uninterrupted run, and
+the resumed run file holds the same data. Usage: check_resume.py RODS SCENE WORKDIR"""
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+rods, scene, work = sys.argv[1:4]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+
+
+def run(args, env=None, check=0):
+    p = subprocess.run([rods] + args, capture_output=True, text=True, env=env)
+    assert p.returncode == check, (args, p.returncode, p.stdout, p.stderr)
+    return p
+
+
+def final_hash(d):
+    with h5py.File(os.path.join(d, "run.h5"), "r") as f:
+        return f["/final"].attrs["state_hash"], int(f["/final"].attrs["step"])
+
+
+def same_output(a, b):
+    with h5py.File(os.path.join(a, "run.h5"), "r") as fa, h5py.File(os.path.join(b, "run.h5"), "r") as fb:
+        for s in ("time", "inserted", "kinetic_energy", "contacts", "max_overlap"):
+            assert np.array_equal(fa["series"][s][:], fb["series"][s][:]), s
+        assert sorted(fa["snapshots"]) == sorted(fb["snapshots"])
+        for s in fa["snapshots"]:
+            for k in ("position", "velocity", "theta", "omega", "id"):
+                assert np.array_equal(fa["snapshots"][s][k][:], fb["snapshots"][s][k][:]), (s, k)
+        for k in ("position", "theta", "contacts/force"):
+            assert np.array_equal(fa["final"][k][:], fb["final"][k][:]), k
+
+
+def wait_for(pred, proc, what, timeout=120):
+    t0 = time.time()
+    while not pred():
+        assert proc.poll() is None, f"the run ended before {what}: {proc.communicate()}"
+        assert time.time() - t0 < timeout, f"timed out waiting for {what}"
+        time.sleep(0.01)
+
+
+def checkpoints(d):
+    c = os.path.join(d, "checkpoints")
+    return sorted(os.listdir(c)) if os.path.isdir(c) else []
+
+
+whole = os.path.join(work, "whole")
+run(["deposit", scene, "--out", whole, "--threads", "1", "--quiet"])
+reference = final_hash(whole)
+assert reference[1] == 100000, reference
+
+# Every checkpoint write stalls 0.3 s with its temporary file open, so the runs below are alive
+# (and mid-write at known moments) when the signals arrive.
+stall = dict(os.environ, RODS_CHECKPOINT_STALL_SECONDS="0.3")
+
+# 1. SIGINT: a clean stop with a checkpoint, exit code 130 and the resume command.
+d = os.path.join(work, "sigint")
+p = subprocess.Popen([rods, "deposit", scene, "--out", d, "--threads", "2", "--quiet"],
+                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=stall)
+wait_for(lambda: any(n.endswith(".h5") for n in checkpoints(d)), p, "the first checkpoint")
+p.send_signal(signal.SIGINT)
+out, err = p.communicate(timeout=120)
+assert p.returncode == 130, (p.returncode, out, err)
+assert "interrupted (signal 2)" in out and "rods resume " + d in out, out
+with h5py.File(os.path.join(d, "run.h5"), "r") as f:
+    assert "final" not in f, "an interrupted run has no final state"
+run(["resume", d, "--threads", "2", "--quiet"])
+assert final_hash(d) == reference, (final_hash(d), reference)
+same_output(whole, d)
+
+# 2. kill -9 between checkpoints (after the second one is in place).
+d = os.path.join(work, "kill-run")
+p = subprocess.Popen([rods, "deposit", scene, "--out", d, "--threads", "2", "--quiet"],
+                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=stall)
+wait_for(lambda: sum(n.endswith(".h5") for n in checkpoints(d)) >= 2, p, "two checkpoints")
+time.sleep(0.05)
+p.kill()
+p.wait()
+run(["resume", d, "--threads", "1", "--quiet"])
+assert final_hash(d) == reference
+same_output(whole, d)
+
+# 3. kill -9 while a checkpoint is being written: the .tmp is left behind, never used.
+d = os.path.join(work, "kill-write")
+p = subprocess.Popen([rods, "deposit", scene, "--out", d, "--threads", "2", "--quiet"],
+                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=stall)
+wait_for(lambda: sum(n.endswith(".h5") for n in checkpoints(d)) >= 1 and
+         any(n.endswith(".tmp") for n in checkpoints(d)), p, "a checkpoint write in progress")
+p.kill()
+p.wait()
+assert any(n.endswith(".tmp") for n in checkpoints(d)), checkpoints(d)
+r = run(["resume", d, "--threads", "2", "--quiet"])
+assert final_hash(d) == reference
+same_output(whole, d)
+assert not any(n.endswith(".tmp") for n in checkpoints(d)), checkpoints(d)
+
+# 4. Physics may not change on resume (exit code 2, the key named); a finished run extends.
+p = run(["resume", d, "--set", "model.friction=0.1"], check=2)
+assert "model.friction: 0.5 -> 0.1" in p.stderr, p.stderr
+run(["resume", d, "--set", "stop.max_steps=110000", "--quiet"])
+assert final_hash(d)[1] == 110000
+print("resume checks passed")
