@@ -95,6 +95,26 @@ World worldForScene(const SceneConfig& s) {
   return w;
 }
 
+TimeStepAdvice timeStepAdvice(const SceneConfig& s) {
+  const World w = worldForScene(s);
+  const Shape& rod = w.shapes.back();
+  const AreaMoments am = areaMoments(rod);
+  const double d = s.real("particles.aspect_ratio"), g = s.real("model.gravity");
+  ContactScales c;
+  c.mass = w.params.density * am.area;
+  c.inertia = w.params.density * am.second_moment;
+  c.lever = rod.boundingRadius();
+  // Fall from the top of the insertion band (drop mode: drop height plus the one-length spread).
+  const double fall = s.text("feed.mode") == "drop" ? (s.real("feed.drop_height") + 1.0) * d + 0.5 * d
+                                                    : (s.real("feed.insert_height") > 0 ? s.real("feed.insert_height") : boxHeight(s)) + d;
+  c.impact_speed = s.real("feed.max_speed") + std::sqrt(2.0 * g * fall);
+  // The whole deposit (as loose as area fraction 0.5) resting on one rod length: no Janssen
+  // screening, so an upper bound.
+  const double height = s.integer("particles.count") * am.area / (boxWidth(s) * 0.5);
+  c.column_force = w.params.density * g * height * d;
+  return adviseTimeStep(w.params, w.integrator, w.gear_c0, c);
+}
+
 double bulkAreaFraction(const World& w, double box_width) {
   const ParticleStore& p = w.particles;
   double top = 0;
@@ -179,6 +199,61 @@ void finishOutputs(const Session& s, RunFile& out, DepositionResult& res) {
   writePackingSvg(s.world, res.picture_file, so);
 }
 
+// Kinetic plus gravitational potential energy of particle i (potential zero at the origin).
+double mechanicalEnergy(const World& w, int i) {
+  const ParticleStore& p = w.particles;
+  return p.kineticEnergy(i, w.params.dt) - p.mass[i] * w.params.gravity.dot(p.position(i));
+}
+
+// With fixed walls, KE + PE can only exceed the energy put in by the cohesive work (at most F_c
+// times d_c plus the overlap per contact); elastic energy and dissipation only lower it. 0.1 % of
+// the input is left for integration error.
+std::string energyProblem(const World& w, const RunProgress& pr, const StepStats& st) {
+  const ParticleStore& p = w.particles;
+  double e = 0, worst = -1;
+  int worst_i = -1;
+  for (int i = p.first_mobile; i < p.size(); ++i) {
+    const double k = p.kineticEnergy(i, w.params.dt);
+    e += k - p.mass[i] * w.params.gravity.dot(p.position(i));
+    if (!(k <= worst)) {
+      worst = k;
+      worst_i = i;
+    }
+  }
+  const double slack = double(st.contacts) * w.params.cohesion_force * (w.params.cohesion_range + st.max_overlap);
+  const double allowed = pr.energy_in + slack + 1e-3 * std::abs(pr.energy_in);
+  if (std::isfinite(e) && e <= allowed) return {};
+  char s[360];
+  std::snprintf(s, sizeof s,
+                "%s: KE + PE = %.6g exceeds the energy put in, %.6g (+ cohesive work <= %.3g); the fastest "
+                "particle is id %u at (%.4g, %.4g) with KE %.4g",
+                std::isfinite(e) ? "energy rose without input" : "non-finite energy", e, pr.energy_in, slack,
+                worst_i >= 0 ? p.id[worst_i] : 0u, worst_i >= 0 ? p.x[0][worst_i] : 0.0,
+                worst_i >= 0 ? p.y[0][worst_i] : 0.0, worst);
+  return s;
+}
+
+// The deepest contact, described for the overlap guard.
+std::string deepestContact(World& w, GraphStepper& stepper, double limit) {
+  stepper.syncWorld();
+  const Contact* deepest = nullptr;
+  for (const Contact& c : w.contacts)
+    if (!deepest || c.delta > deepest->delta) deepest = &c;
+  char s[320];
+  if (!deepest) {
+    std::snprintf(s, sizeof s, "overlap %.4g w above stop.max_overlap = %g", stepper.lastStats().max_overlap, limit);
+    return s;
+  }
+  const ParticleStore& p = w.particles;
+  const double dt = w.params.dt;
+  std::snprintf(s, sizeof s,
+                "overlap %.4g w above stop.max_overlap = %g between particle ids %u and %u at (%.4g, %.4g); "
+                "their speeds %.4g and %.4g w/s",
+                deepest->delta, limit, p.id[deepest->a], p.id[deepest->b], deepest->px, deepest->py,
+                p.velocity(deepest->a, dt).norm(), p.velocity(deepest->b, dt).norm());
+  return s;
+}
+
 // The deposition loop, from a fresh start or a checkpoint.
 DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& opt, bool fresh) {
   World& w = s.world;
@@ -231,17 +306,53 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
     last_checkpoint = std::chrono::steady_clock::now();
   };
 
+  // Guards: the last state that passed them is kept (at every series row) for the checkpoint
+  // written when one trips.
+  const double overlap_limit = scene.real("stop.max_overlap");
+  World good_world;
+  RunProgress good_progress;
+  const auto keepGood = [&] {
+    stepper.syncWorld();
+    good_world = w;
+    good_progress = pr;
+    good_progress.feeder_inserted = feeder.inserted();
+    good_progress.feeder_random = feeder.randomState();
+    good_progress.series_rows = out.seriesRows();
+    good_progress.snapshots = out.snapshots().size();
+  };
+  const auto unstable = [&](const std::string& why) {
+    stepper.syncWorld();
+    char where[96];
+    std::snprintf(where, sizeof where, " at step %llu (t = %.6f s)", static_cast<unsigned long long>(w.step), w.time);
+    good_progress.wall_seconds = wall_now();
+    const std::string saved = checkpoints.write(good_world, good_progress, scene_toml, keep);
+    const std::string msg = "run unstable" + std::string(where) + ": " + why + "; the last good state (step " +
+                            std::to_string(good_world.step) + ") is saved in " + saved;
+    out.markUnstable(msg);
+    return RunUnstable(msg);
+  };
+
   std::string stop;
   if (fresh) out.writeSnapshot(w);
+  keepGood();
   const StopSignals signals;
   while (stop.empty()) {
     if (signals.received()) {
       res.signal = signals.received();
       break;
     }
-    if (!feeder.done() && feeder.feed(w, w.time) > 0) stepper.particlesChanged();
-    stepper.step();
+    const int before = w.particles.size();
+    if (!feeder.done() && feeder.feed(w, w.time) > 0) {
+      for (int i = before; i < w.particles.size(); ++i) pr.energy_in += mechanicalEnergy(w, i);
+      stepper.particlesChanged();
+    }
+    try {
+      stepper.step();
+    } catch (const std::runtime_error& e) {
+      throw unstable(e.what());
+    }
     if (pr.feed_end_time < 0 && feeder.done()) pr.feed_end_time = w.time;
+    if (stepper.lastStats().max_overlap > overlap_limit) throw unstable(deepestContact(w, stepper, overlap_limit));
 
     if (w.step % series_every == 0) {
       const auto now = std::chrono::steady_clock::now();
@@ -251,6 +362,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
       time_at_last_series = now;
       const int n = w.particles.mobileCount();
       pr.ke = n > 0 ? w.kineticEnergy() / n : 0;
+      if (const std::string why = energyProblem(w, pr, stepper.lastStats()); !why.empty()) throw unstable(why);
       out.appendSeries({w.time, double(feeder.inserted()), pr.ke, double(stepper.lastStats().contacts),
                         stepper.lastStats().max_overlap, steps_per_s});
       if (pr.feed_end_time >= 0) {
@@ -267,6 +379,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
       }
     }
     if (w.step % snapshot_every == 0) out.writeSnapshot(w);
+    if (w.step % series_every == 0) keepGood();
     if (max_steps > 0 && w.step >= max_steps && stop.empty())
       stop = "step limit stop.max_steps = " + std::to_string(max_steps) + " reached";
     if (checkpoint_steps > 0 && w.step % checkpoint_steps == 0 && stop.empty()) checkpoint();
@@ -326,11 +439,23 @@ std::string joined(const std::vector<std::string>& items, const std::string& sep
 
 DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions& opt) {
   scene.validate();
+  const TimeStepAdvice advice = timeStepAdvice(scene);
+  const double dt = scene.real("integration.dt");
+  if (dt > advice.safe_dt && !opt.allow_unsafe_dt) {
+    char m[512];
+    std::snprintf(m, sizeof m,
+                  "integration.dt = %g s is above the safe time step %.3g s of this scene (%s); use a smaller "
+                  "integration.dt, --dt auto (%g s) or --allow-unsafe-dt",
+                  dt, advice.safe_dt, advice.summary().c_str(), advice.auto_dt);
+    throw ConfigError(m);
+  }
   prepareOutputDir(opt.out_dir);
   World w = worldForScene(scene);
   Session s{scene, w, feederFor(scene, w), RunProgress{}, opt.out_dir};
   s.progress.run_id = newRunId();
   s.feeder.feed(s.world, 0.0);
+  for (int i = s.world.particles.first_mobile; i < s.world.particles.size(); ++i)
+    s.progress.energy_in += mechanicalEnergy(s.world, i);
   RunFile out(opt.out_dir + "/run.h5", scene, s.progress.run_id);
   return continueRun(s, out, opt, true);
 }

@@ -4,10 +4,12 @@
 // cap), writing the HDF5 run file, its XDMF index and a picture of the final packing.
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "scene_config.hpp"
+#include "stability.hpp"
 #include "world.hpp"
 
 namespace rods {
@@ -16,6 +18,13 @@ struct DepositionOptions {
   std::string out_dir = "out";
   int threads = -1;          // < 0: the scene's run.threads
   bool quiet = false;        // no progress lines
+  bool allow_unsafe_dt = false;  // run even if integration.dt exceeds the safe time step
+};
+
+// A run stopped by a guard (non-finite state, too deep an overlap, energy rising without input);
+// the message is the diagnostic, with the checkpoint of the last good state.
+struct RunUnstable : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 struct DepositionResult {
@@ -33,7 +42,11 @@ struct DepositionResult {
 // Builds the world of a scene: box walls, rod shape, model parameters (no particles yet).
 World worldForScene(const SceneConfig& scene);
 
-// Runs a deposition; throws ConfigError for a bad output folder before any work. Checkpoints go
+// The time step the scene affords (core/stability.hpp) from its rods, feed and box.
+TimeStepAdvice timeStepAdvice(const SceneConfig& scene);
+
+// Runs a deposition; throws ConfigError for a bad output folder or an unsafe time step (unless
+// allowed) before any work, RunUnstable when a guard stops it. Checkpoints go
 // to OUT/checkpoints (periodically, on SIGINT/SIGTERM, at the end); a signal stops the run
 // cleanly with result.signal set.
 DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions& options);

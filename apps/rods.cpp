@@ -32,18 +32,29 @@ int report(const rods::DepositionResult& r, const std::string& run) {
 }
 
 int deposit(const std::string& scene_path, const std::vector<std::string>& sets, int threads,
-            const std::string& out, bool quiet) {
+            const std::string& out, bool quiet, const std::string& dt, bool allow_unsafe_dt) {
   rods::SceneConfig scene = scene_path.empty() ? rods::SceneConfig() : rods::SceneConfig::fromFile(scene_path);
   for (const std::string& s : sets) scene.set(s);
+  const rods::TimeStepAdvice advice = rods::timeStepAdvice(scene);
+  if (dt == "auto") {
+    char a[64];
+    std::snprintf(a, sizeof a, "integration.dt=%.17g", advice.auto_dt);
+    scene.set(a);
+  } else if (!dt.empty()) {
+    scene.set("integration.dt=" + dt);
+  }
   rods::DepositionOptions o;
   o.out_dir = out;
   o.threads = threads;
   o.quiet = quiet;
+  o.allow_unsafe_dt = allow_unsafe_dt;
   std::printf("rods %s: deposit %d rods, d = %g, Bo = %g, mu = %g, dt = %g, feed %s at %g rods/s -> %s\n",
               rods::kRodsVersion, static_cast<int>(scene.integer("particles.count")),
               scene.real("particles.aspect_ratio"), scene.real("model.bond_number"),
               scene.real("model.friction"), scene.real("integration.dt"), scene.text("feed.mode").c_str(),
               scene.real("feed.rate"), out.c_str());
+  std::printf("time step %g s (%.0f steps per contact period); %s\n", scene.real("integration.dt"),
+              advice.period / scene.real("integration.dt"), advice.summary().c_str());
   std::fflush(stdout);
   return report(rods::runDeposition(scene, o), out);
 }
@@ -92,7 +103,8 @@ int main(int argc, char** argv) {
   std::string scene_path, out = "out";
   std::vector<std::string> sets;
   int threads = -1;
-  bool print_defaults = false, quiet = false;
+  bool print_defaults = false, quiet = false, allow_unsafe_dt = false;
+  std::string dt;
   CLI::App* dep = app.add_subcommand("deposit", "deposit rods into the paper's box from a scene file");
   dep->add_option("scene", scene_path, "scene file (TOML); omitted: all defaults");
   dep->add_option("--set", sets, "override a scene key: section.key=value (repeatable)");
@@ -101,6 +113,8 @@ int main(int argc, char** argv) {
   dep->add_option("--out", out, "output folder (created)")->capture_default_str();
   dep->add_flag("--print-defaults", print_defaults, "print a complete annotated scene file and exit");
   dep->add_flag("--quiet", quiet, "no progress lines");
+  dep->add_option("--dt", dt, "time step in s, or 'auto': the safe step of this scene rounded down to 1, 2 or 5 x 10^k");
+  dep->add_flag("--allow-unsafe-dt", allow_unsafe_dt, "run even if the time step is above the safe one");
 
   std::string resume_path;
   std::vector<std::string> resume_sets;
@@ -124,10 +138,13 @@ int main(int argc, char** argv) {
         std::fputs(rods::annotatedDefaults().c_str(), stdout);
         return 0;
       }
-      return deposit(scene_path, sets, threads, out, quiet);
+      return deposit(scene_path, sets, threads, out, quiet, dt, allow_unsafe_dt);
     }
     if (*res) return resume(resume_path, resume_sets, resume_threads, resume_quiet);
     if (*inf) return info(info_path);
+  } catch (const rods::RunUnstable& e) {
+    std::cerr << "rods: error: " << e.what() << "\n";
+    return 4;
   } catch (const rods::CheckpointError& e) {
     std::cerr << "rods: error: " << e.what() << "\n";
     return 3;

@@ -42,7 +42,7 @@ bool Feeder::fits(const World& w, const Vec2& p0, const Vec2& p1) const {
   const ParticleStore& p = w.particles;
   const Vec2 mid = 0.5 * (p0 + p1);
   const double half = 0.5 * (p1 - p0).norm();
-  for (int i = p.first_mobile; i < p.size(); ++i) {
+  for (int i = 0; i < p.size(); ++i) {  // the walls too: a long rod fed low could cut the floor
     const Shape& s = w.shapes[p.shape[i]];
     const Vec2 c = p.position(i);
     const double other_half = s.boundingRadius() - s.radius;

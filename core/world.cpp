@@ -1,5 +1,6 @@
 #include "world.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +12,21 @@ std::uint32_t World::addShape(const Shape& s) {
   if (s.vertexCount() < 1 || s.vertexCount() > FeatureKey::kMaxVertices)
     throw std::invalid_argument("shape must have 1.." + std::to_string(FeatureKey::kMaxVertices) +
                                 " vertices, got " + std::to_string(s.vertexCount()));
+  if (!(s.radius >= 0.0) || !std::isfinite(s.radius))
+    throw std::invalid_argument("shape sweep radius must be finite and >= 0, got " + std::to_string(s.radius));
+  for (std::size_t k = 0; k < s.vertices.size(); ++k) {
+    if (!std::isfinite(s.vertices[k].x()) || !std::isfinite(s.vertices[k].y()))
+      throw std::invalid_argument("shape vertex " + std::to_string(k) + " is not finite");
+    if (s.vertices.size() > 2 && s.vertices[k] == s.vertices[(k + 1) % s.vertices.size()])
+      throw std::invalid_argument("shape vertices " + std::to_string(k) + " and " +
+                                  std::to_string((k + 1) % s.vertices.size()) + " coincide (a zero-length edge)");
+  }
+  // A rod whose core has zero length is a disk: one vertex, no edge (an edge of zero length would
+  // have no direction for its contacts).
+  if (s.vertices.size() == 2 && s.vertices[0] == s.vertices[1]) {
+    shapes.push_back(Shape{{s.vertices[0]}, s.radius});
+    return static_cast<std::uint32_t>(shapes.size() - 1);
+  }
   shapes.push_back(s);
   return static_cast<std::uint32_t>(shapes.size() - 1);
 }

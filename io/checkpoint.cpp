@@ -23,7 +23,7 @@ namespace rods {
 template <class Archive>
 void serialize(Archive& ar, RunProgress& p) {
   ar(p.run_id, p.feeder_inserted, p.feeder_random, p.feed_end_time, p.ke_ref, p.ke, p.wall_seconds,
-     p.series_rows, p.snapshots);
+     p.energy_in, p.series_rows, p.snapshots);
 }
 
 namespace {

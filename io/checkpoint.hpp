@@ -25,6 +25,7 @@ struct RunProgress {
   double ke_ref = -1;              // peak KE/rod after the last insertion
   double ke = 0;                   // KE/rod at the last series row
   double wall_seconds = 0;         // wall time of all sessions up to the checkpoint
+  double energy_in = 0;            // KE + PE of every rod when inserted (the energy guard)
   std::uint64_t series_rows = 0;   // rows of /series written up to the checkpoint
   std::uint64_t snapshots = 0;     // snapshots written up to the checkpoint
 };

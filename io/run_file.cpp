@@ -152,6 +152,11 @@ void RunFile::writePendingSeries() {
   pending_.clear();
 }
 
+void RunFile::markUnstable(const std::string& diagnostic) {
+  file_.setAttribute("/", "unstable", diagnostic);
+  flush();
+}
+
 void RunFile::flush() {
   writePendingSeries();
   file_.flush();

@@ -45,6 +45,8 @@ class RunFile {
   // The final state with its contacts (world.contacts must be current) and the stop reason.
   void writeFinal(const World& w, const std::string& stop_reason, double wall_seconds);
   void flush();
+  // Records why a guard stopped the run (root attribute `unstable`) and flushes.
+  void markUnstable(const std::string& diagnostic);
   std::size_t seriesRows() const { return series_rows_ + pending_.size(); }
   const std::vector<XdmfSnapshot>& snapshots() const { return snapshots_; }
   const std::string& path() const { return file_.path(); }
