@@ -1,10 +1,13 @@
 // rods: the command-line program. `rods deposit SCENE.toml` runs the paper's deposition protocol;
-// `rods resume RUN_DIR` continues it from a checkpoint; `rods info RUN.h5` summarises a run file.
+// `rods resume RUN_DIR` continues it from a checkpoint; `rods analyze RUN.h5` measures the final
+// packing; `rods info RUN.h5` summarises a run file.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
+#include "analyze_run.hpp"
 #include "checkpoint.hpp"
 #include "deposition_run.hpp"
 #include "hdf5_file.hpp"
@@ -64,6 +67,19 @@ int resume(const std::string& path, const std::vector<std::string>& sets, int th
   o.threads = threads;
   o.quiet = quiet;
   return report(rods::resumeDeposition(path, sets, o), path);
+}
+
+int analyze(const std::vector<std::string>& paths) {
+  for (const std::string& given : paths) {
+    const std::string path = std::filesystem::is_directory(given) ? given + "/run.h5" : given;
+    const rods::AnalyzeSummary s = rods::analyzeRunFile(path);
+    std::printf("%s: %d rods, d = %g, Bo = %g: bulk area fraction %.4f; Janssen sigma_m = %.4g +- %.2g rho g W, "
+                "h_s/W = %.3g +- %.2g%s; wrote /analysis and %s/*.csv\n",
+                path.c_str(), s.rods, s.aspect_ratio, s.bond_number, s.bulk_fraction, s.janssen.sigma_m,
+                s.janssen.sigma_m_error, s.janssen.h_s, s.janssen.h_s_error,
+                s.janssen.converged ? "" : " (fit did not converge)", s.csv_dir.c_str());
+  }
+  return 0;
 }
 
 int info(const std::string& path) {
@@ -127,6 +143,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   res->add_flag("--quiet", resume_quiet, "no progress lines");
 
+  std::vector<std::string> analyze_paths;
+  CLI::App* ana = app.add_subcommand("analyze", "the paper's measurements of finished runs: /analysis in run.h5 and CSV files");
+  ana->add_option("runs", analyze_paths, "run files or run folders")->required();
+
   std::string info_path;
   CLI::App* inf = app.add_subcommand("info", "summarise a run file");
   inf->add_option("file", info_path, "run file (HDF5)")->required();
@@ -141,6 +161,7 @@ int main(int argc, char** argv) {
       return deposit(scene_path, sets, threads, out, quiet, dt, allow_unsafe_dt);
     }
     if (*res) return resume(resume_path, resume_sets, resume_threads, resume_quiet);
+    if (*ana) return analyze(analyze_paths);
     if (*inf) return info(info_path);
   } catch (const rods::RunUnstable& e) {
     std::cerr << "rods: error: " << e.what() << "\n";

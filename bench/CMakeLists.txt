@@ -8,6 +8,4 @@ foreach(b bench_step bench_kernels bench_checkpoint)
 endforeach()
 
 # The accuracy-versus-cost study (issue 7).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/accuracy/CMakeLists.txt)
-  add_subdirectory(accuracy)
-endif()
+add_subdirectory(accuracy)

@@ -66,6 +66,23 @@ void BM_SerialStep(benchmark::State& state) {
   timeSteps(state, w, stepper, 0.0);
 }
 
+// What the pruned graphs and compile-time laws save, on one bed (6000 rods, d = 5, settled with
+// Bo = 1e4, mu = 0.5), 1 thread: 0 = everything on (cohesion, friction; analysis off),
+// 1 = cohesion off (no cohesion nodes), 2 = friction off (no spring nodes, the frictionless law),
+// 3 = everything on plus the in-situ analysis nodes.
+void BM_GraphPruning(benchmark::State& state) {
+  World w = bed(6000, 5, 10000);
+  GraphOptions o;
+  o.threads = 1;
+  const int variant = static_cast<int>(state.range(0));
+  if (variant == 1) w.params.cohesion_force = 0;
+  if (variant == 2) w.params.mu = 0;
+  o.analysis = variant == 3;
+  GraphStepper stepper(w, o);
+  state.counters["nodes"] = double(stepper.nodeNames().size());
+  timeSteps(state, w, stepper, double(stepper.memoryBytes()));
+}
+
 void graphArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"n", "d", "Bo", "threads"});
   const int max_threads = static_cast<int>(std::thread::hardware_concurrency());
@@ -78,6 +95,7 @@ void graphArgs(benchmark::internal::Benchmark* b) {
 }  // namespace
 
 BENCHMARK(BM_GraphStep)->Apply(graphArgs)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(BM_GraphPruning)->ArgName("variant")->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 BENCHMARK(BM_SerialStep)
     ->ArgNames({"n", "d", "Bo"})
     ->Args({6000, 5, 0})

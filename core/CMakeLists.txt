@@ -5,6 +5,4 @@ target_include_directories(rods_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rods_core PUBLIC Eigen3::Eigen)
 
 # Analysis kernels of the paper's measurements (issue 6).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
-  add_subdirectory(analysis)
-endif()
+add_subdirectory(analysis)

@@ -157,6 +157,10 @@ void File::readTyped(const std::string& p, hid_t mem_type, void* data, std::size
   if (count > 0 && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) fail("cannot read", p);
 }
 
+void File::remove(const std::string& p) {
+  if (H5Ldelete(file_.get(), p.c_str(), H5P_DEFAULT) < 0) fail("cannot delete", p);
+}
+
 void File::copyFrom(const File& source, const std::string& p) {
   if (H5Ocopy(source.id(), p.c_str(), file_.get(), p.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
     fail("cannot copy from " + source.path(), p);

@@ -88,6 +88,8 @@ class File {
     return out;
   }
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  // Deletes a group or dataset (the space is not reclaimed).
+  void remove(const std::string& object_path);
   // Extendible 1D series: created empty on first append, then grown.
   void appendReal(const std::string& path, const std::vector<double>& values);
   // Copies a group or dataset (with everything below it) from another file.

@@ -7,7 +7,7 @@ target_link_libraries(rods_test_main PUBLIC Catch2::Catch2)
 set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase test_collisions
     test_static_contacts test_dynamics)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
-set(RODS_APP_TESTS test_scene_config test_deposition test_checkpoint test_stability)
+set(RODS_APP_TESTS test_scene_config test_deposition test_checkpoint test_stability test_analyze_run)
 foreach(t ${RODS_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE rods_core rods_test_main)
@@ -35,11 +35,12 @@ add_test(NAME rods_cli_tiny_run
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-run -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
 
 # Tests of the analysis kernels.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
-  add_subdirectory(analysis)
-endif()
+add_subdirectory(analysis)
 
 # Interrupted and killed runs resumed in new processes (h5py compares the output files).
 add_test(NAME rods_cli_resume
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.py $<TARGET_FILE:rods>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/pile.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-resume)
+
+# The figure scripts on synthetic run files.
+add_subdirectory(figures)

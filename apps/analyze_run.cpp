@@ -1,0 +1,183 @@
+#include "analyze_run.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "hdf5_file.hpp"
+
+namespace rods {
+
+using analysis::Packing;
+
+Packing packingFromRunFile(const std::string& path) {
+  const h5::File f(path, h5::File::ReadOnly);
+  if (!f.exists("/final"))
+    throw std::runtime_error("run file '" + path + "' has no /final state (the run did not finish; rods resume it)");
+  Packing p;
+  const double d = f.attributeReal("/scene", "particles.aspect_ratio");
+  const double width = f.attributeReal("/scene", "box.width");
+  p.box_width = width > 0 ? width : 20.0 * d;
+  p.density = f.attributeReal("/scene", "model.density");
+  p.gravity = f.attributeReal("/scene", "model.gravity");
+  const std::vector<double> pos = f.readReal("/final/position");
+  p.theta = f.readReal("/final/theta");
+  p.aspect_ratio = f.readReal("/final/aspect_ratio");
+  const std::vector<std::uint64_t> ids = f.read<std::uint64_t>("/final/id");
+  const std::size_t n = p.theta.size();
+  p.x.resize(n);
+  p.y.resize(n);
+  p.area.resize(n);
+  std::map<std::uint64_t, int> index;
+  for (std::size_t i = 0; i < n; ++i) {
+    p.x[i] = pos[2 * i];
+    p.y[i] = pos[2 * i + 1];
+    p.area[i] = analysis::rodArea(p.aspect_ratio[i]);
+    index[ids[i]] = static_cast<int>(i);
+  }
+  const auto a = f.read<std::uint64_t>("/final/contacts/a"), b = f.read<std::uint64_t>("/final/contacts/b");
+  const std::vector<double> point = f.readReal("/final/contacts/point"), force = f.readReal("/final/contacts/force");
+  const auto rod = [&](std::uint64_t id) {  // ids not among the rods are walls
+    const auto it = index.find(id);
+    return it == index.end() ? -1 : it->second;
+  };
+  for (std::size_t c = 0; c < a.size(); ++c) {
+    const int ia = rod(a[c]), ib = rod(b[c]);
+    if (ia < 0 && ib < 0) continue;
+    // Contacts store the force on a; keep a a rod (walls carry no stress of their own).
+    const double sign = ia < 0 ? -1.0 : 1.0;
+    p.a.push_back(ia < 0 ? ib : ia);
+    p.b.push_back(ia < 0 ? -1 : ib);
+    p.px.push_back(point[2 * c]);
+    p.py.push_back(point[2 * c + 1]);
+    p.fx.push_back(sign * force[2 * c]);
+    p.fy.push_back(sign * force[2 * c + 1]);
+  }
+  analysis::validate(p);
+  return p;
+}
+
+namespace {
+
+// One CSV file: a header and columns of equal length.
+void writeCsv(const std::string& path, const std::vector<std::string>& names,
+              const std::vector<std::vector<double>>& columns) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  for (std::size_t k = 0; k < names.size(); ++k) out << (k ? "," : "") << names[k];
+  out << "\n";
+  out.precision(10);
+  for (std::size_t r = 0; r < columns.front().size(); ++r) {
+    for (std::size_t k = 0; k < columns.size(); ++k) out << (k ? "," : "") << columns[k][r];
+    out << "\n";
+  }
+}
+
+template <class T>
+std::vector<double> reals(const std::vector<T>& v) {
+  return std::vector<double>(v.begin(), v.end());
+}
+
+}  // namespace
+
+AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisOptions& options) {
+  const Packing p = packingFromRunFile(path);
+  const analysis::AnalysisResult r = analysis::analyzePacking(p, options);
+
+  // The coarse-grained field's pressure averaged per RVE row, beside the RVE pressure.
+  std::vector<double> field_row(r.rve.ny, 0.0);
+  if (!r.field.sigma.empty()) {
+    std::vector<double> rods_in_row(r.rve.ny, 0.0);
+    for (int iy = 0; iy < r.rve.ny; ++iy)
+      for (int ix = 0; ix < r.rve.nx; ++ix) {
+        const int k = iy * r.rve.nx + ix;
+        field_row[iy] += 0.5 * r.field_vs_rve.field_mean[k].trace();
+      }
+    for (double& v : field_row) v /= std::max(1, r.rve.nx);
+  }
+  // pressureProfile keeps the rows that hold rods; match the field rows by depth.
+  std::vector<double> field_at_profile;
+  for (double x : r.pressure.depth) {
+    int best = 0;
+    for (int iy = 0; iy < r.rve.ny; ++iy)
+      if (std::abs(r.rve.depth(iy) / p.box_width - x) < std::abs(r.rve.depth(best) / p.box_width - x)) best = iy;
+    field_at_profile.push_back(field_row.empty() ? NAN : field_row[best]);
+  }
+
+  h5::File f(path, h5::File::ReadWrite);
+  if (f.exists("/analysis")) f.remove("/analysis");  // analysed again
+  f.createGroup("/analysis");
+  const auto attr = [&](const char* name, double v) { f.setAttribute("/analysis", name, v); };
+  attr("aspect_ratio", r.mean_aspect_ratio);
+  attr("bond_number", f.attributeReal("/scene", "model.bond_number"));
+  attr("friction", f.attributeReal("/scene", "model.friction"));
+  f.setAttribute("/analysis", "rods", static_cast<std::int64_t>(p.rodCount()));
+  f.setAttribute("/analysis", "seed", f.attributeInt("/scene", "run.seed"));
+  attr("y_max", r.y_max);
+  attr("box_width", p.box_width);
+  attr("bulk_fraction", r.bulk_fraction);
+  attr("bulk_x0", r.bulk.x0);
+  attr("bulk_y0", r.bulk.y0);
+  attr("bulk_x1", r.bulk.x1);
+  attr("bulk_y1", r.bulk.y1);
+  attr("stress_unit", analysis::stressUnit(p));
+  attr("janssen_sigma_m", r.janssen.sigma_m);
+  attr("janssen_sigma_m_error", r.janssen.sigma_m_error);
+  attr("janssen_h_s", r.janssen.h_s);
+  attr("janssen_h_s_error", r.janssen.h_s_error);
+  f.setAttribute("/analysis", "janssen_converged", static_cast<std::int64_t>(r.janssen.converged));
+  f.setAttribute("/analysis", "janssen_points", static_cast<std::int64_t>(r.janssen.points));
+  f.write("/analysis/density/height", r.density.y_centre);
+  f.write("/analysis/density/fraction", r.density.fraction);
+  f.write("/analysis/orientation/theta", r.orientation.centre);
+  f.write("/analysis/orientation/density", r.orientation.density);
+  f.write("/analysis/correlation/r", r.q.r);
+  f.write("/analysis/correlation/q", r.q.q);
+  f.write("/analysis/correlation/pairs", reals(r.q.pairs));
+  f.write("/analysis/principal/phi", r.principal_direction.centre);
+  f.write("/analysis/principal/density", r.principal_direction.density);
+  f.write("/analysis/pressure/depth", r.pressure.depth);
+  f.write("/analysis/pressure/pressure", r.pressure.pressure);
+  f.write("/analysis/pressure/rods", reals(r.pressure.rods));
+  f.write("/analysis/pressure/field", field_at_profile);
+  std::vector<double> sigma, major, minor, phi;
+  for (std::size_t i = 0; i < r.particle_stress.sigma.size(); ++i) {
+    const analysis::Tensor2& t = r.particle_stress.sigma[i];
+    sigma.insert(sigma.end(), {t(0, 0), t(0, 1), t(1, 0), t(1, 1)});
+    major.push_back(r.particle_stress.principal[i].major);
+    minor.push_back(r.particle_stress.principal[i].minor);
+    phi.push_back(r.particle_stress.principal[i].phi);
+  }
+  f.write("/analysis/particle_stress/sigma", sigma, 4);
+  f.write("/analysis/particle_stress/major", major);
+  f.write("/analysis/particle_stress/minor", minor);
+  f.write("/analysis/particle_stress/phi", phi);
+  f.flush();
+
+  AnalyzeSummary s;
+  s.aspect_ratio = r.mean_aspect_ratio;
+  s.bond_number = f.attributeReal("/scene", "model.bond_number");
+  s.rods = p.rodCount();
+  s.bulk_fraction = r.bulk_fraction;
+  s.janssen = r.janssen;
+  s.csv_dir = (std::filesystem::path(path).parent_path() / "analysis").string();
+  if (s.csv_dir == "analysis" || s.csv_dir.empty()) s.csv_dir = "analysis";
+  std::filesystem::create_directories(s.csv_dir);
+  writeCsv(s.csv_dir + "/density.csv", {"height_over_ymax", "area_fraction"}, {r.density.y_centre, r.density.fraction});
+  writeCsv(s.csv_dir + "/orientation.csv", {"theta", "f"}, {r.orientation.centre, r.orientation.density});
+  writeCsv(s.csv_dir + "/correlation.csv", {"r", "Q", "pairs"}, {r.q.r, r.q.q, reals(r.q.pairs)});
+  writeCsv(s.csv_dir + "/principal.csv", {"phi", "P"}, {r.principal_direction.centre, r.principal_direction.density});
+  writeCsv(s.csv_dir + "/pressure.csv", {"depth_over_W", "pressure_rve", "rods", "pressure_field"},
+           {r.pressure.depth, r.pressure.pressure, reals(r.pressure.rods), field_at_profile});
+  writeCsv(s.csv_dir + "/summary.csv",
+           {"aspect_ratio", "bond_number", "rods", "bulk_fraction", "sigma_m", "sigma_m_error", "h_s_over_W",
+            "h_s_error", "janssen_converged"},
+           {{s.aspect_ratio}, {s.bond_number}, {double(s.rods)}, {s.bulk_fraction}, {r.janssen.sigma_m},
+            {r.janssen.sigma_m_error}, {r.janssen.h_s}, {r.janssen.h_s_error}, {double(r.janssen.converged)}});
+  return s;
+}
+
+}  // namespace rods

@@ -1,0 +1,213 @@
+"""Shared helpers for the figure scripts (apps/figures/fig_*.py).
+
+Each script is called as ``/usr/bin/python3 apps/figures/<name>.py OUT.png RUN.h5 [RUN.h5 ...]``
+and reads run files written by ``rods deposit`` and completed by ``rods analyze`` (the
+``/analysis`` group, see docs/output.md). Runs are grouped by their attributes (d, Bo, seed).
+"""
+import math
+import os
+import sys
+sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import h5py  # noqa: E402
+
+
+class FigureError(Exception):
+    """A problem with the inputs; reported as 'error: ...' and exit code 1."""
+
+
+def _scalar(value):
+    """HDF5 attribute -> plain Python value (bytes -> str, 1-element arrays -> scalar)."""
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.ndarray):
+        if value.size == 1:
+            return _scalar(value.reshape(-1)[0])
+        return value
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+class Run:
+    """One run file: its /analysis attributes and datasets (or just /scene and /final)."""
+
+    def __init__(self, path, need_analysis=True, need_final=False):
+        self.path = path
+        if not os.path.isfile(path):
+            raise FigureError(f"{path}: no such file")
+        try:
+            f = h5py.File(path, "r")
+        except OSError as exc:
+            raise FigureError(f"{path}: not a readable HDF5 file ({exc})")
+        with f:
+            self.scene = {k: _scalar(v) for k, v in f["scene"].attrs.items()} if "scene" in f else {}
+            self.has_analysis = "analysis" in f
+            if need_analysis and not self.has_analysis:
+                raise FigureError(
+                    f"{path} has no /analysis group; run `rods analyze {path}` first")
+            self.attrs = {}
+            self.data = {}
+            if self.has_analysis:
+                group = f["analysis"]
+                self.attrs = {k: _scalar(v) for k, v in group.attrs.items()}
+
+                def visit(name, obj):
+                    if isinstance(obj, h5py.Dataset):
+                        self.data[name] = np.asarray(obj[()], dtype=float)
+
+                group.visititems(visit)
+            self.final = None
+            if need_final:
+                if "final" not in f:
+                    raise FigureError(f"{path}: no /final group (the run did not finish)")
+                g = f["final"]
+                self.final = {k: np.asarray(g[k][()]) for k in ("position", "theta", "aspect_ratio")
+                              if k in g}
+                if "position" not in self.final or "theta" not in self.final:
+                    raise FigureError(f"{path}: /final lacks position or theta")
+                walls = g.get("walls")
+                if walls is not None and "endpoints" in walls:
+                    ends = np.asarray(walls["endpoints"][()], dtype=float).reshape(-1, 4)
+                    if "radius" in walls:
+                        radius = np.asarray(walls["radius"][()], dtype=float).reshape(-1)
+                    else:
+                        radius = np.atleast_1d(_scalar(walls.attrs.get("radius", 0.5)))
+                    self.final["walls"] = ends
+                    self.final["wall_radius"] = np.broadcast_to(radius, (len(ends),)).copy()
+
+    # Attributes, with the scene as a fallback (so snapshots work before `rods analyze`).
+    def value(self, key, scene_key=None, default=None):
+        if key in self.attrs:
+            return self.attrs[key]
+        if scene_key is not None and scene_key in self.scene:
+            return self.scene[scene_key]
+        return default
+
+    @property
+    def d(self):
+        return float(self.value("aspect_ratio", "particles.aspect_ratio", float("nan")))
+
+    @property
+    def bo(self):
+        return float(self.value("bond_number", "model.bond_number", float("nan")))
+
+    @property
+    def seed(self):
+        return int(self.value("seed", "run.seed", 0))
+
+    def dataset(self, name):
+        """An /analysis dataset (relative name like 'density/height'); FigureError if absent."""
+        if name not in self.data:
+            raise FigureError(f"{self.path}: /analysis/{name} is missing; rerun `rods analyze {self.path}`")
+        return self.data[name]
+
+    def label(self, seed=False):
+        text = f"d={fmt_num(self.d)}, Bo={fmt_bo(self.bo)}"
+        return text + (f", seed {self.seed}" if seed else "")
+
+
+def fmt_num(x):
+    return f"{x:g}"
+
+
+def fmt_bo(bo):
+    """0 -> '0', 10000 -> '$10^{4}$', 2500 -> '2500'."""
+    if bo > 0 and math.isfinite(bo):
+        e = math.log10(bo)
+        if abs(e - round(e)) < 1e-9:
+            return f"$10^{{{int(round(e))}}}$"
+    return f"{bo:g}"
+
+
+def parse_args(argv, doc):
+    """OUT.png RUN.h5 [RUN.h5 ...] -> (out, [paths]); prints usage and exits 2 when wrong."""
+    if len(argv) < 3 or argv[1] in ("-h", "--help"):
+        name = os.path.basename(argv[0])
+        print(f"usage: /usr/bin/python3 apps/figures/{name} OUT.png RUN.h5 [RUN.h5 ...]\n{doc}",
+              file=sys.stderr)
+        sys.exit(0 if len(argv) > 1 and argv[1] in ("-h", "--help") else 2)
+    return argv[1], argv[2:]
+
+
+def load_runs(paths, need_analysis=True, need_final=False):
+    return [Run(p, need_analysis=need_analysis, need_final=need_final) for p in paths]
+
+
+def main(make, doc, need_analysis=True, need_final=False):
+    """Standard entry point: parse arguments, load runs, call make(runs, out), report errors."""
+    out, paths = parse_args(sys.argv, doc)
+    try:
+        runs = load_runs(paths, need_analysis=need_analysis, need_final=need_final)
+        make(runs, out)
+    except FigureError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        sys.exit(1)
+    print(f"wrote {out}")
+
+
+def bo_colours(runs):
+    """One colour per bond number, the same in every panel (sorted, tab10)."""
+    cmap = plt.get_cmap("tab10")
+    return {bo: cmap(i % 10) for i, bo in enumerate(sorted({r.bo for r in runs}))}
+
+
+def group_by(runs, key):
+    """dict key(run) -> [runs], keys sorted."""
+    groups = {}
+    for r in runs:
+        groups.setdefault(key(r), []).append(r)
+    return dict(sorted(groups.items()))
+
+
+def panel_grid(n, ncols_max=3, size=(4.2, 3.4), layout=None, **subplot_kw):
+    """A figure with n panels (axes list of length n, extra axes hidden)."""
+    ncols = min(n, ncols_max)
+    nrows = int(math.ceil(n / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(size[0] * ncols, size[1] * nrows),
+                             squeeze=False, subplot_kw=subplot_kw or None, layout=layout)
+    axes = list(axes.reshape(-1))
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    return fig, axes[:n]
+
+
+def mean_curve(runs, x_name, y_name):
+    """Average y over runs (seeds) when all share the same x bins; else None.
+
+    Returns (x, mean, std, count) with NaN-aware statistics (std is NaN where count < 2).
+    """
+    xs = [r.dataset(x_name) for r in runs]
+    ys = [r.dataset(y_name) for r in runs]
+    if any(x.shape != xs[0].shape or y.shape != x.shape for x, y in zip(xs, ys)):
+        return None
+    if any(not np.allclose(x, xs[0], equal_nan=True) for x in xs):
+        return None
+    stack = np.vstack(ys)
+    count = np.sum(np.isfinite(stack), axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        total = np.nansum(stack, axis=0)
+        mean = np.where(count > 0, total / np.maximum(count, 1), np.nan)
+        dev = np.where(np.isfinite(stack), stack - mean, 0.0)
+        std = np.where(count > 1, np.sqrt(np.sum(dev ** 2, axis=0) / np.maximum(count - 1, 1)),
+                       np.nan)
+    return xs[0], mean, std, count
+
+
+def seeds_note(runs):
+    n = len(runs)
+    return f" ({n} seeds)" if n > 1 else ""
+
+
+def save(fig, out, tight=True):
+    directory = os.path.dirname(os.path.abspath(out))
+    os.makedirs(directory, exist_ok=True)
+    if tight:
+        fig.tight_layout()
+    fig.savefig(out, dpi=130, bbox_inches="tight" if not tight else None)
+    plt.close(fig)

@@ -1,0 +1,59 @@
+#!/usr/bin/python3
+"""Pressure (trace of the mean stress in 5d x 5d RVE rows, units rho g W) vs depth x = h / W with
+the fitted Janssen curve sigma_m (1 - exp(-x / h_s)) (the paper's Fig. 6): one panel per d, one
+colour per Bo; runs whose fit did not converge show their points only."""
+import os
+import sys
+sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
+from common import np, plt  # noqa: E402
+
+MARKERS = "os^vD<>ph*"
+
+
+def fit_label(run):
+    a = run.attrs
+    sm, hs = a.get("janssen_sigma_m", np.nan), a.get("janssen_h_s", np.nan)
+    converged = bool(a.get("janssen_converged", 0)) and np.isfinite(sm) and np.isfinite(hs)
+    if not converged:
+        return False, "fit did not converge"
+    sme, hse = a.get("janssen_sigma_m_error", np.nan), a.get("janssen_h_s_error", np.nan)
+    return True, (rf"$\sigma_m$={sm:.3g}$\pm${sme:.2g}, $h_s/W$={hs:.3g}$\pm${hse:.2g}")
+
+
+def make(runs, out):
+    colours = common.bo_colours(runs)
+    by_d = common.group_by(runs, lambda r: r.d)
+    fig, axes = common.panel_grid(len(by_d), ncols_max=2, size=(5.6, 4.4))
+    for ax, (d, group) in zip(axes, by_d.items()):
+        xmax = 0.0
+        for bo, same in common.group_by(group, lambda r: r.bo).items():
+            for i, run in enumerate(sorted(same, key=lambda r: r.seed)):
+                x = run.dataset("pressure/depth")
+                p = run.dataset("pressure/pressure")
+                ok = np.isfinite(x) & np.isfinite(p)
+                if ok.any():
+                    xmax = max(xmax, float(x[ok].max()))
+                converged, text = fit_label(run)
+                name = f"Bo={common.fmt_bo(bo)}" + (f", seed {run.seed}" if len(same) > 1 else "")
+                ax.plot(x[ok], p[ok], MARKERS[i % len(MARKERS)], ms=4, color=colours[bo],
+                        mfc="none", label=f"{name}: {text}")
+                if converged:
+                    sm, hs = run.attrs["janssen_sigma_m"], run.attrs["janssen_h_s"]
+                    xs = np.linspace(0, max(float(x[ok].max()) if ok.any() else 1.0, 1e-9), 200)
+                    ax.plot(xs, sm * (1 - np.exp(-xs / hs)), "-", color=colours[bo], lw=1.2)
+        ax.set_title(f"d={common.fmt_num(d)}")
+        ax.set_xlabel("depth x = h / W")
+        ax.set_ylabel(r"pressure / ($\rho g W$)")
+        ax.set_xlim(0, xmax * 1.05 if xmax > 0 else 1)
+        ax.set_ylim(bottom=0)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right",
+                  title=r"points: RVE rows; lines: $\sigma_m(1-e^{-x/h_s})$", title_fontsize=7)
+    common.save(fig, out)
+
+
+if __name__ == "__main__":
+    common.main(make, __doc__)

@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""Test of the figure scripts: makes synthetic run files, runs every apps/figures script and
+make_all.py on them, and checks the PNGs and the error for a run without /analysis.
+
+usage: /usr/bin/python3 tests/figures/check_figures.py SOURCE_DIR"""
+import os
+import subprocess
+import sys
+sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
+import tempfile
+
+PYTHON = "/usr/bin/python3"
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+SCRIPTS = ["fig_snapshots", "fig_density_profiles", "fig_volume_fraction", "fig_orientation",
+           "fig_correlation", "fig_principal_polar", "fig_pressure"]
+ALL_PNGS = ["snapshots.png", "density_profiles.png", "volume_fraction.png", "orientation.png",
+            "correlation.png", "principal_polar.png", "pressure.png"]
+
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+
+
+def run(args):
+    env = dict(os.environ, MPLBACKEND="Agg")
+    env.pop("PYTHONPATH", None)
+    p = subprocess.run([PYTHON] + args, capture_output=True, text=True, env=env, timeout=300)
+    return p.returncode, p.stdout + p.stderr
+
+
+def valid_png(path):
+    if not os.path.isfile(path) or os.path.getsize(path) < 1000:
+        return False
+    with open(path, "rb") as f:
+        return f.read(8) == PNG_MAGIC
+
+
+def main():
+    source = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", "..")
+    apps = os.path.join(source, "apps", "figures")
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import make_test_runs
+
+    with tempfile.TemporaryDirectory(prefix="rods_figures_") as tmp:
+        runs, bare = make_test_runs.make_runs(os.path.join(tmp, "runs"))
+        for name in SCRIPTS:
+            script = os.path.join(apps, name + ".py")
+            # All runs, then a single run.
+            for tag, inputs in (("all", runs), ("single", runs[:1])):
+                out = os.path.join(tmp, f"{name}_{tag}.png")
+                rc, log = run([script, out] + inputs)
+                check(rc == 0 and valid_png(out), f"{name} ({tag} runs) writes a PNG"
+                      + ("" if rc == 0 else f": rc {rc}\n{log}"))
+            if name == "fig_snapshots":
+                continue  # needs only /final: works before `rods analyze`
+            out = os.path.join(tmp, f"{name}_bare.png")
+            rc, log = run([script, out, runs[0], bare])
+            check(rc != 0 and "rods analyze" in log and "no_analysis.h5" in log,
+                  f"{name} without /analysis fails naming the file and `rods analyze`"
+                  + ("" if rc != 0 else " (it exited 0)") + f": {log.strip()[-300:]}")
+        rc, log = run([os.path.join(apps, "fig_orientation.py")])
+        check(rc == 2 and "usage" in log, "no arguments: usage and exit code 2")
+
+        out_dir = os.path.join(tmp, "all")
+        rc, log = run([os.path.join(apps, "make_all.py"), out_dir] + runs)
+        check(rc == 0, "make_all.py exits 0" + ("" if rc == 0 else f": {log}"))
+        for png in ALL_PNGS:
+            check(valid_png(os.path.join(out_dir, png)), f"make_all.py writes {png}")
+        rc, log = run([os.path.join(apps, "make_all.py"), os.path.join(tmp, "bare"), bare])
+        check(rc != 0 and "rods analyze" in log, "make_all.py without /analysis fails")
+        check(valid_png(os.path.join(tmp, "bare", "snapshots.png")),
+              "make_all.py still draws the snapshot of an unanalysed run")
+
+        if os.environ.get("RODS_FIGURES_KEEP"):
+            import shutil
+            keep = os.environ["RODS_FIGURES_KEEP"]
+            shutil.rmtree(keep, ignore_errors=True)
+            shutil.copytree(tmp, keep)
+
+    if failures:
+        print(f"{len(failures)} check(s) failed", file=sys.stderr)
+        return 1
+    print("all figure checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

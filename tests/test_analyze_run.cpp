@@ -1,0 +1,56 @@
+// `rods analyze` on a real (small) deposition: the packing read back from the run file carries
+// the weight of the rods on the walls, and /analysis plus the CSV files are written.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include "analyze_run.hpp"
+#include "deposition_run.hpp"
+#include "hdf5_file.hpp"
+
+using namespace rods;
+
+TEST_CASE("the packing of a settled run balances its weight; analyze writes its results", "[analyze]") {
+  // 40 rods of d = 3 under g = 400 land within 0.13 s and come to rest by t = 1 s.
+  SceneConfig c = SceneConfig::fromString(
+      "[particles]\ncount = 40\naspect_ratio = 3\n[model]\ngravity = 400\nbond_number = 10\n"
+      "[feed]\nrate = 1000\nmode = \"fixed\"\ninsert_height = 1.6\n"
+      "[stop]\nke_orders = 12\nmax_relax_time = 1.0\n[output]\npicture = false\n",
+      "settle.toml");
+  const std::string dir = (std::filesystem::temp_directory_path() / "rods-test-analyze").string();
+  std::filesystem::remove_all(dir);
+  DepositionOptions o;
+  o.out_dir = dir;
+  o.quiet = true;
+  o.threads = 2;
+  const DepositionResult r = runDeposition(c, o);
+  INFO("KE per rod at the end " << r.kinetic_energy_per_particle);
+
+  const analysis::Packing p = packingFromRunFile(r.run_file);
+  REQUIRE(p.rodCount() == 40);
+  // Balance: the walls push up with the total weight. The rods still vibrate (speeds ~0.01-0.1
+  // w/s, single rods out of balance by up to ~0.8 m g in one step's forces), so the sum is only
+  // checked to 10 %; a wrong sign for wall contacts would give -100 %.
+  double wall_force_y = 0, weight = 0;
+  for (int k = 0; k < p.contactCount(); ++k)
+    if (p.b[k] < 0) wall_force_y += p.fy[k];
+  for (int i = 0; i < p.rodCount(); ++i) weight += p.density * p.area[i] * p.gravity;
+  CHECK(wall_force_y == Approx(weight).epsilon(0.1));
+
+  const AnalyzeSummary s = analyzeRunFile(r.run_file);
+  CHECK(s.rods == 40);
+  CHECK(s.aspect_ratio == Approx(3.0));
+  CHECK(s.bulk_fraction > 0.3);
+  CHECK(s.bulk_fraction < 0.95);
+  {
+    const h5::File f(r.run_file, h5::File::ReadOnly);
+    CHECK(f.attributeReal("/analysis", "bulk_fraction") == s.bulk_fraction);
+    CHECK(f.length("/analysis/orientation/density") == 36);
+    CHECK(f.length("/analysis/particle_stress/phi") == 40);
+    CHECK(f.length("/analysis/particle_stress/sigma") == 160);
+  }
+  for (const char* csv : {"density", "orientation", "correlation", "principal", "pressure", "summary"})
+    CHECK(std::filesystem::file_size(dir + "/analysis/" + csv + ".csv") > 10);
+  analyzeRunFile(r.run_file);  // analysing again replaces /analysis
+  CHECK(h5::File(r.run_file, h5::File::ReadOnly).length("/analysis/orientation/theta") == 36);
+}
