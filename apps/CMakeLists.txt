@@ -1,6 +1,8 @@
-add_library(rods_app deposition_run.cpp analyze_run.cpp)
+add_library(rods_app deposition_run.cpp analyze_run.cpp campaign.cpp)
 target_include_directories(rods_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rods_app PUBLIC rods_parallel rods_io rods_analysis)
+# The campaign runs the figure scripts of this source tree.
+target_compile_definitions(rods_app PRIVATE RODS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 add_executable(rods rods.cpp)
 target_link_libraries(rods PRIVATE rods_app CLI11::CLI11)

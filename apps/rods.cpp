@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "analyze_run.hpp"
+#include "campaign.hpp"
 #include "checkpoint.hpp"
 #include "deposition_run.hpp"
 #include "hdf5_file.hpp"
@@ -147,6 +148,13 @@ int main(int argc, char** argv) {
   CLI::App* ana = app.add_subcommand("analyze", "the paper's measurements of finished runs: /analysis in run.h5 and CSV files");
   ana->add_option("runs", analyze_paths, "run files or run folders")->required();
 
+  std::string campaign_path;
+  bool campaign_dry = false, campaign_quiet = false;
+  CLI::App* cam = app.add_subcommand("campaign", "a grid of depositions (d x Bo x seeds), resumable, then summary and figures");
+  cam->add_option("file", campaign_path, "campaign file (TOML)")->required();
+  cam->add_flag("--dry-run", campaign_dry, "print the runs and their commands only");
+  cam->add_flag("--quiet", campaign_quiet, "no per-run start/finish lines");
+
   std::string info_path;
   CLI::App* inf = app.add_subcommand("info", "summarise a run file");
   inf->add_option("file", info_path, "run file (HDF5)")->required();
@@ -162,6 +170,9 @@ int main(int argc, char** argv) {
     }
     if (*res) return resume(resume_path, resume_sets, resume_threads, resume_quiet);
     if (*ana) return analyze(analyze_paths);
+    if (*cam)
+      return rods::runCampaign(campaign_path, std::filesystem::canonical("/proc/self/exe").string(),
+                               {campaign_quiet, campaign_dry});
     if (*inf) return info(info_path);
   } catch (const rods::RunUnstable& e) {
     std::cerr << "rods: error: " << e.what() << "\n";

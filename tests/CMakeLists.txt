@@ -7,7 +7,7 @@ target_link_libraries(rods_test_main PUBLIC Catch2::Catch2)
 set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase test_collisions
     test_static_contacts test_dynamics)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
-set(RODS_APP_TESTS test_scene_config test_deposition test_checkpoint test_stability test_analyze_run)
+set(RODS_APP_TESTS test_scene_config test_deposition test_checkpoint test_stability test_analyze_run test_campaign)
 foreach(t ${RODS_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE rods_core rods_test_main)
@@ -28,6 +28,7 @@ foreach(t ${RODS_APP_TESTS})
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
 target_compile_definitions(test_stability PRIVATE RODS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(test_campaign PRIVATE RODS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The program end to end, and its run file read back with h5py (Debian's python3-h5py).
 add_test(NAME rods_cli_tiny_run

@@ -1,0 +1,63 @@
+#pragma once
+// `rods campaign CAMPAIGN.toml`: a grid of depositions (aspect ratio d x Bond number Bo x seed),
+// each run a child `rods` process in OUT/d<d>_bo<Bo>_seed<s>/, several at once. A run with a
+// finished run file is skipped, one with checkpoints is resumed, and every finished run is
+// analysed (`rods analyze`); then OUT/summary.csv, OUT/summary.md and the figures are written.
+// Running the same command again after an interruption carries on where it stopped.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rods {
+
+// A parsed and validated campaign file (format in examples/campaign_reduced.toml).
+struct Campaign {
+  std::string source;  // file name, for messages
+  std::string name;
+  std::string out;     // campaign folder (relative paths: to the current folder)
+  std::vector<double> aspect_ratios, bond_numbers;
+  std::vector<std::int64_t> seeds;
+  int parallel_runs = 1;    // children at once
+  int threads_per_run = 1;  // --threads of each child (0: all cores)
+  std::vector<std::string> scene_sets;  // "section.key=value" (TOML value), applied to every run
+};
+
+// Throws ConfigError naming the file, the key, the value and what is allowed; every run's scene
+// is checked as `rods deposit` would check it.
+Campaign parseCampaign(const std::string& toml_text, const std::string& source_name);
+Campaign loadCampaign(const std::string& path);
+
+// What a run folder holds now, hence what the campaign does with it.
+enum class RunState {
+  New,       // nothing usable: deposit from scratch
+  Resume,    // checkpoints but no finished run file: `rods resume`
+  Analyze,   // finished, not analysed yet
+  Done,      // finished and analysed: skipped
+};
+const char* toString(RunState s);
+
+struct PlannedRun {
+  std::string name;  // d<d>_bo<Bo>_seed<s>
+  std::string dir;   // OUT/name
+  double aspect_ratio = 0, bond_number = 0;
+  std::int64_t seed = 0;
+  RunState state = RunState::New;
+  std::vector<std::string> simulate;  // argv of deposit or resume (empty: finished already)
+  std::vector<std::string> analyze;   // argv of `rods analyze RUN.h5`
+};
+
+// The runs in grid order (d, then Bo, then seed), with their state read from disk.
+std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods_executable);
+
+struct CampaignOptions {
+  bool quiet = false;    // no per-run progress lines (the final report is still printed)
+  bool dry_run = false;  // print the plan only
+};
+
+// Runs the campaign; returns the process exit code: 0 when every run finished and was analysed
+// (and the figures were made), 1 when a run, its analysis or the figures failed (the others
+// still ran), 128 + signal when interrupted (the children are checkpointed). Throws ConfigError
+// for a bad campaign file.
+int runCampaign(const std::string& campaign_toml, const std::string& rods_executable, const CampaignOptions& o);
+
+}  // namespace rods
