@@ -1,0 +1,94 @@
+"""The measures behind the paper's six claims (model.md), per (d, Bo), averaged over seeds,
+as a markdown table on stdout.
+
+usage: /usr/bin/python3 apps/figures/claims_table.py RUN.h5 [RUN.h5 ...]
+
+Columns: N (rods per run), seeds; bulk area fraction (claim 1); the spread of the slab area
+fractions between 0.1 and 0.9 of the height, sd / mean (claim 2, "roughly uniform"); f(theta)
+averaged within 15 degrees of flat (0, pi) and of standing (pi/2), and the angle of the largest
+bin (claim 3); Q(r) at its first maximum and the maximum of Q within 0.7 d < r < 1.3 d (claim 4);
+the share of principal stress directions within 30 degrees of vertical, 1/3 if isotropic
+(claim 5); the Janssen sigma_m (rho g W) and h_s/W with the fits that converged (claim 6).
+"""
+import math
+import sys
+from collections import defaultdict
+
+sys.dont_write_bytecode = True
+import numpy as np  # noqa: E402
+
+import common  # noqa: E402
+
+
+def measures(run):
+    m = {}
+    m["phi"] = run.attrs["bulk_fraction"]
+    h, frac = run.dataset("density/height"), run.dataset("density/fraction")
+    inner = frac[(h > 0.1) & (h < 0.9)]
+    m["profile_spread"] = float(np.std(inner) / np.mean(inner)) if inner.size and np.mean(inner) > 0 else math.nan
+    th, f = run.dataset("orientation/theta"), run.dataset("orientation/density")
+    flat = (th < math.radians(15)) | (th > math.pi - math.radians(15))
+    stand = abs(th - math.pi / 2) < math.radians(15)
+    m["f_flat"] = float(np.mean(f[flat])) * math.pi  # in units of the isotropic 1/pi
+    m["f_stand"] = float(np.mean(f[stand])) * math.pi
+    m["theta_peak"] = math.degrees(float(th[int(np.argmax(f))]))
+    r, q = run.dataset("correlation/r"), run.dataset("correlation/q")
+    ok = np.isfinite(q)
+    m["q_first"] = float(np.nanmax(q[ok & (r < 1.5)])) if np.any(ok & (r < 1.5)) else math.nan
+    d = run.d
+    near_d = ok & (r > 0.7 * d) & (r < 1.3 * d)
+    m["q_near_d"] = float(np.max(q[near_d])) if np.any(near_d) else math.nan
+    phi, p = run.dataset("principal/phi"), run.dataset("principal/density")
+    vertical = abs(phi - math.pi / 2) < math.radians(30)
+    width = phi[1] - phi[0] if phi.size > 1 else math.pi
+    m["p_vertical"] = float(np.sum(p[vertical]) * width)
+    conv = bool(run.attrs.get("janssen_converged", 0))
+    m["sigma_m"] = run.attrs["janssen_sigma_m"] if conv else math.nan
+    m["h_s"] = run.attrs["janssen_h_s"] if conv else math.nan
+    m["converged"] = conv
+    m["rods"] = int(run.attrs["rods"])
+    return m
+
+
+def plain_bo(bo):
+    return "0" if bo == 0 else f"{bo:.0e}".replace("e+0", "e").replace("e+", "e")
+
+
+def mean_sd(values):
+    v = np.array([x for x in values if np.isfinite(x)], dtype=float)
+    if v.size == 0:
+        return "n/a"
+    if v.size == 1:
+        return f"{v[0]:.3g}"
+    return f"{v.mean():.3g} ± {v.std(ddof=1):.2g}"
+
+
+def main(argv):
+    if len(argv) < 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    try:
+        runs = common.load_runs(argv[1:])
+    except common.FigureError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+    groups = defaultdict(list)
+    for run in runs:
+        groups[(run.d, run.bo)].append(measures(run))
+    cols = ["d", "Bo", "N", "seeds", "bulk phi", "profile sd/mean", "f flat", "f standing",
+            "f peak (deg)", "Q first max", "Q max near r=d", "P(phi) vertical", "sigma_m", "h_s/W", "fits"]
+    print("| " + " | ".join(cols) + " |")
+    print("|" + "---|" * len(cols))
+    for (d, bo) in sorted(groups):
+        g = groups[(d, bo)]
+        row = [common.fmt_num(d), plain_bo(bo), str(g[0]["rods"]), str(len(g))]
+        for key in ("phi", "profile_spread", "f_flat", "f_stand", "theta_peak", "q_first", "q_near_d",
+                    "p_vertical", "sigma_m", "h_s"):
+            row.append(mean_sd([m[key] for m in g]))
+        row.append(f"{sum(m['converged'] for m in g)}/{len(g)}")
+        print("| " + " | ".join(row) + " |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
