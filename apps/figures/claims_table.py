@@ -5,8 +5,8 @@ usage: /usr/bin/python3 apps/figures/claims_table.py RUN.h5 [RUN.h5 ...]
 
 Columns: N (rods per run), seeds; bulk area fraction (claim 1); the spread of the slab area
 fractions between 0.1 and 0.9 of the height, sd / mean (claim 2, "roughly uniform"); f(theta)
-averaged within 15 degrees of flat (0, pi) and of standing (pi/2), and the angle of the largest
-bin (claim 3); Q(r) at its first maximum and the maximum of Q within 0.7 d < r < 1.3 d (claim 4);
+averaged within 15 degrees of flat (0, pi) and of standing (pi/2), in units of the isotropic
+1/pi, and the angle of the largest bin from the horizontal (claim 3); Q(r) at its first maximum and the maximum of Q within 0.7 d < r < 1.3 d (claim 4);
 the share of principal stress directions within 30 degrees of vertical, 1/3 if isotropic
 (claim 5); the Janssen sigma_m (rho g W) and h_s/W with the fits that converged (claim 6).
 """
@@ -31,7 +31,8 @@ def measures(run):
     stand = abs(th - math.pi / 2) < math.radians(15)
     m["f_flat"] = float(np.mean(f[flat])) * math.pi  # in units of the isotropic 1/pi
     m["f_stand"] = float(np.mean(f[stand])) * math.pi
-    m["theta_peak"] = math.degrees(float(th[int(np.argmax(f))]))
+    peak = math.degrees(float(th[int(np.argmax(f))]))
+    m["theta_peak"] = min(peak, 180.0 - peak)  # from the horizontal: 5 and 175 degrees are alike
     r, q = run.dataset("correlation/r"), run.dataset("correlation/q")
     ok = np.isfinite(q)
     m["q_first"] = float(np.nanmax(q[ok & (r < 1.5)])) if np.any(ok & (r < 1.5)) else math.nan
@@ -76,7 +77,7 @@ def main(argv):
     for run in runs:
         groups[(run.d, run.bo)].append(measures(run))
     cols = ["d", "Bo", "N", "seeds", "bulk phi", "profile sd/mean", "f flat", "f standing",
-            "f peak (deg)", "Q first max", "Q max near r=d", "P(phi) vertical", "sigma_m", "h_s/W", "fits"]
+            "f peak (deg from flat)", "Q first max", "Q max near r=d", "P(phi) vertical", "sigma_m", "h_s/W", "fits"]
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))
     for (d, bo) in sorted(groups):
