@@ -225,8 +225,9 @@ std::string CheckpointFolder::write(const World& w, const RunProgress& progress,
   writeCheckpoint(path, w, progress, scene_toml);
   std::error_code ec;
   const std::vector<std::string> all = newestFirst();
+  // Never the one just written: a guard's last-good-state checkpoint may be older than others.
   for (std::size_t k = static_cast<std::size_t>(std::max(keep, 1)); k < all.size(); ++k)
-    std::filesystem::remove(all[k], ec);
+    if (all[k] != path) std::filesystem::remove(all[k], ec);
   for (const auto& e : std::filesystem::directory_iterator(dir_, ec))
     if (e.path().extension() == ".tmp") std::filesystem::remove(e.path(), ec);  // killed writes
   return path;

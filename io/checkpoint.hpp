@@ -51,8 +51,8 @@ Checkpoint readCheckpoint(const std::string& path);
 class CheckpointFolder {
  public:
   explicit CheckpointFolder(const std::string& run_dir);
-  // Writes the checkpoint of w.step, deletes the oldest beyond `keep` and stale temporary files
-  // (left by a killed write); returns the path.
+  // Writes the checkpoint of w.step, deletes the oldest beyond `keep` (never the new one) and
+  // stale temporary files (left by a killed write); returns the path.
   std::string write(const World& w, const RunProgress& progress, const std::string& scene_toml, int keep);
   // Checkpoint files, newest (highest step) first.
   std::vector<std::string> newestFirst() const;

@@ -322,4 +322,9 @@ TEST_CASE("a checkpoint folder keeps the newest files and clears killed writes",
   CHECK(kept[0] == folder.dir() + "/step_000000000050.h5");
   CHECK(kept[1] == folder.dir() + "/step_000000000040.h5");
   CHECK_FALSE(fs::exists(folder.dir() + "/step_000000000099.h5.tmp"));
+  // An older state written last (a guard's last good state) is kept even beyond `keep`.
+  w.step = 5;
+  const std::string older = folder.write(w, pr, "", 2);
+  CHECK(fs::exists(older));
+  CHECK(folder.newestFirst().size() == 3);
 }
