@@ -88,9 +88,9 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   const analysis::AnalysisResult r = analysis::analyzePacking(p, options);
 
   // The coarse-grained field's pressure averaged per RVE row, beside the RVE pressure.
-  std::vector<double> field_row(r.rve.ny, 0.0);
+  // (NaN when the field was not computed.)
+  std::vector<double> field_row(r.rve.ny, r.field.sigma.empty() ? NAN : 0.0);
   if (!r.field.sigma.empty()) {
-    std::vector<double> rods_in_row(r.rve.ny, 0.0);
     for (int iy = 0; iy < r.rve.ny; ++iy)
       for (int ix = 0; ix < r.rve.nx; ++ix) {
         const int k = iy * r.rve.nx + ix;
@@ -104,7 +104,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
     int best = 0;
     for (int iy = 0; iy < r.rve.ny; ++iy)
       if (std::abs(r.rve.depth(iy) / p.box_width - x) < std::abs(r.rve.depth(best) / p.box_width - x)) best = iy;
-    field_at_profile.push_back(field_row.empty() ? NAN : field_row[best]);
+    field_at_profile.push_back(field_row.empty() ? NAN : field_row[best]);  // no RVE rows: NaN
   }
 
   h5::File f(path, h5::File::ReadWrite);
@@ -164,7 +164,6 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   s.bulk_fraction = r.bulk_fraction;
   s.janssen = r.janssen;
   s.csv_dir = (std::filesystem::path(path).parent_path() / "analysis").string();
-  if (s.csv_dir == "analysis" || s.csv_dir.empty()) s.csv_dir = "analysis";
   std::filesystem::create_directories(s.csv_dir);
   writeCsv(s.csv_dir + "/density.csv", {"height_over_ymax", "area_fraction"}, {r.density.y_centre, r.density.fraction});
   writeCsv(s.csv_dir + "/orientation.csv", {"theta", "f"}, {r.orientation.centre, r.orientation.density});

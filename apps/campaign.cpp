@@ -24,6 +24,7 @@
 #include "checkpoint.hpp"
 #include "hdf5_file.hpp"
 #include "scene_config.hpp"
+#include "toml_parse.hpp"
 
 namespace rods {
 
@@ -201,15 +202,7 @@ std::string runName(double d, double bo, std::int64_t seed) {
 }  // namespace
 
 Campaign parseCampaign(const std::string& text, const std::string& src) {
-  toml::table root;
-  try {
-    root = toml::parse(text, src);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream m;
-    m << src << ":" << e.source().begin.line << ":" << e.source().begin.column
-      << ": TOML syntax error: " << e.description();
-    throw ConfigError(m.str());
-  }
+  const toml::table root = parseToml(text, src);
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
     if (key != "campaign" && key != "scene")

@@ -294,15 +294,19 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   std::uint64_t steps_at_last_series = w.step;
   auto time_at_last_series = t0;
   double steps_per_s = 0;
-  const auto checkpoint = [&] {
+  // The progress as of now, with world.contacts synced: what a checkpoint of w records.
+  const auto currentProgress = [&] {
     stepper.syncWorld();
-    out.flush();
     pr.feeder_inserted = feeder.inserted();
     pr.feeder_random = feeder.randomState();
     pr.wall_seconds = wall_now();
     pr.series_rows = out.seriesRows();
     pr.snapshots = out.snapshots().size();
-    res.checkpoint_file = checkpoints.write(w, pr, scene_toml, keep);
+    return pr;
+  };
+  const auto checkpoint = [&] {
+    out.flush();
+    res.checkpoint_file = checkpoints.write(w, currentProgress(), scene_toml, keep);
     last_checkpoint = std::chrono::steady_clock::now();
   };
 
@@ -312,16 +316,10 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   World good_world;
   RunProgress good_progress;
   const auto keepGood = [&] {
-    stepper.syncWorld();
+    good_progress = currentProgress();
     good_world = w;
-    good_progress = pr;
-    good_progress.feeder_inserted = feeder.inserted();
-    good_progress.feeder_random = feeder.randomState();
-    good_progress.series_rows = out.seriesRows();
-    good_progress.snapshots = out.snapshots().size();
   };
   const auto unstable = [&](const std::string& why) {
-    stepper.syncWorld();
     char where[96];
     std::snprintf(where, sizeof where, " at step %llu (t = %.6f s)", static_cast<unsigned long long>(w.step), w.time);
     good_progress.wall_seconds = wall_now();

@@ -1,11 +1,11 @@
 #include "scene_config.hpp"
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include "toml_parse.hpp"
 
 namespace rods {
 
@@ -184,15 +184,7 @@ void SceneConfig::assign(const std::string& key, const ConfigValue& v, const std
 
 SceneConfig SceneConfig::fromString(const std::string& text, const std::string& where) {
   SceneConfig c;
-  toml::table root;
-  try {
-    root = toml::parse(text, where);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream msg;
-    msg << where << ":" << e.source().begin.line << ":" << e.source().begin.column
-        << ": TOML syntax error: " << e.description();
-    throw ConfigError(msg.str());
-  }
+  const toml::table root = parseToml(text, where);
   for (const auto& [section, node] : root) {
     const std::string s(section.str());
     const toml::table* t = node.as_table();
