@@ -33,7 +33,7 @@ struct CundallStrack {
     if (f2 > cap * cap) {
       f *= cap / std::sqrt(f2);
       const double s_len = s.norm();
-      if (s_len > 0.0) s *= (cap / k_t) / s_len;
+      if (s_len * k_t > cap) s *= (cap / k_t) / s_len;
     }
     xi = s;
     return f;
