@@ -18,8 +18,12 @@ struct ModelParams {
 
   bool hasFriction() const { return mu > 0.0; }
   bool hasCohesion() const { return cohesion_force > 0.0; }
-  // Gap below which a feature pair is a contact: d_c with cohesion, touching otherwise.
+  // Gap within which a feature pair is in range of a force: d_c with cohesion, touching otherwise.
   double contactRange() const { return hasCohesion() ? cohesion_range : 0.0; }
+  // Gap within which the narrowphase keeps a feature pair: twice d_c with cohesion, so that the
+  // attraction's switch-on can be resolved inside the step (constant_cohesion.hpp) for gap
+  // speeds up to 2 d_c / dt (40 w/s at the defaults).
+  double detectionRange() const { return hasCohesion() ? 2.0 * cohesion_range : 0.0; }
 };
 
 }  // namespace rods

@@ -26,7 +26,7 @@ void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
   ParticleStore& p = w.particles;
   if (laid_out_for_ != p.size()) particlesChanged();
   const int m0 = p.first_mobile, n = p.size();
-  const double range = w.params.contactRange();
+  const double range = w.params.detectionRange();
 
   Integrator::predict(p.x, m0, n);
   Integrator::predict(p.y, m0, n);

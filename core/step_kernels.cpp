@@ -71,6 +71,7 @@ void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin,
 void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                  std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
                  NarrowphaseStats& stats) {
+  const double in_range = w.params.contactRange();
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t id_a = static_cast<std::uint32_t>(pairs[k] >> 32);
     const std::uint32_t id_b = static_cast<std::uint32_t>(pairs[k]);
@@ -89,7 +90,7 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
       c.py = h.point.y();
       c.delta = h.delta;
       stats.max_overlap = std::max(stats.max_overlap, h.delta);
-      ++stats.contacts;
+      if (h.delta >= -in_range) ++stats.contacts;  // not the pairs detected just beyond d_c
     });
     if (sa.vertex_count == 2 && sb.vertex_count == 2 &&
         segmentsCross(Vec2(sa.vx[0], sa.vy[0]), Vec2(sa.vx[1], sa.vy[1]), Vec2(sb.vx[0], sb.vy[0]),

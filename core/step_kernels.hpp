@@ -80,10 +80,17 @@ void evaluateForces(const World& w, const Law& law, Contact* contacts, std::size
 // Adds the cohesive attraction to contacts [begin, end) (scenes with Bo > 0 only).
 inline void applyCohesion(const World& w, Contact* contacts, std::size_t begin, std::size_t end) {
   const ParticleStore& p = w.particles;
-  const laws::ConstantCohesion law{w.params.cohesion_force};
+  const double dt = w.params.dt;
+  const double inv_dt = 1.0 / dt;
+  const laws::ConstantCohesion law{w.params.cohesion_force, w.params.cohesion_range, dt};
   for (std::size_t k = begin; k < end; ++k) {
     Contact& c = contacts[k];
-    laws::addCohesion(c, law, Vec2(p.x[0][c.a], p.y[0][c.a]), Vec2(p.x[0][c.b], p.y[0][c.b]));
+    const int a = c.a, b = c.b;
+    const laws::BodyMotion ma{Vec2(p.x[0][a], p.y[0][a]), Vec2(p.x[1][a], p.y[1][a]) * inv_dt,
+                              p.th[1][a] * inv_dt};
+    const laws::BodyMotion mb{Vec2(p.x[0][b], p.y[0][b]), Vec2(p.x[1][b], p.y[1][b]) * inv_dt,
+                              p.th[1][b] * inv_dt};
+    laws::addCohesion(c, law, ma, mb);
   }
 }
 

@@ -164,7 +164,7 @@ struct GraphStepper::Impl {
 void GraphStepper::Impl::rebuild(int threads) {
   ParticleStore& p = w.particles;
   const int n = p.size();
-  const double range = w.params.contactRange();
+  const double range = w.params.detectionRange();
   geometry.layout(w);
   computeGeometry(w, geometry, range, 0, n);
   walls.clear();
@@ -233,10 +233,10 @@ bool GraphStepper::Impl::appendParticles() {
   if (n_old < 0 || n <= n_old || static_cast<int>(geometry.shape_info.size()) != static_cast<int>(w.shapes.size()))
     return false;
   for (int i = n_old; i < n; ++i)
-    if (p.isFixed(i) || 2.0 * w.shapes[p.shape[i]].boundingRadius() + w.params.contactRange() > max_box_height)
+    if (p.isFixed(i) || 2.0 * w.shapes[p.shape[i]].boundingRadius() + w.params.detectionRange() > max_box_height)
       return false;
   geometry.layout(w);
-  computeGeometry(w, geometry, w.params.contactRange(), n_old, n);
+  computeGeometry(w, geometry, w.params.detectionRange(), n_old, n);
   for (int i = n_old; i < n; ++i) {
     const Aabb& b = geometry.boxes[i];
     if (b.y0 < domain.y0 || b.y1 > domain.y1 || b.x0 < domain.x0 || b.x1 > domain.x1) return false;
@@ -293,7 +293,7 @@ template <class Integrator>
 void GraphStepper::Impl::predict(int b) {
   Band& band = bands[b];
   ParticleStore& p = w.particles;
-  const double range = w.params.contactRange();
+  const double range = w.params.detectionRange();
   band.far_movers.clear();
   band.bad_particle = -1;
   band.left_domain = false;
@@ -365,7 +365,7 @@ void GraphStepper::Impl::narrow(int b) {
   const int first_mobile = w.particles.first_mobile;
   band.contacts.clear();
   band.stats = NarrowphaseStats{};
-  narrowphase(w, geometry, band.pairs.data(), 0, band.pairs.size(), w.params.contactRange(),
+  narrowphase(w, geometry, band.pairs.data(), 0, band.pairs.size(), w.params.detectionRange(),
               band.contacts, band.stats);
   // Incidence lists by counting sort; contacts are visited in key order, so every particle's
   // list is key-ordered.

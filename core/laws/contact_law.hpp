@@ -55,17 +55,19 @@ ContactLaw<Tangential> makeLaw(const ModelParams& p) {
   return law;
 }
 
-// Adds the constant attraction -F_c n (on a; +F_c n on b) and its torques to a contact that
-// already holds its repulsive and tangential force.
-inline void addCohesion(Contact& c, const ConstantCohesion& law, const Vec2& centre_a,
-                        const Vec2& centre_b) {
+// Adds the constant attraction -F_c phi n (on a; +F_c phi n on b) and its torques to a contact
+// that already holds its repulsive and tangential force (phi: constant_cohesion.hpp).
+inline void addCohesion(Contact& c, const ConstantCohesion& law, const BodyMotion& a,
+                        const BodyMotion& b) {
   const Vec2 n(c.nx, c.ny);
   const Vec2 p(c.px, c.py);
-  const Vec2 f = -law.attraction() * n;
+  const Vec2 ra = p - a.centre, rb = p - b.centre;
+  const Vec2 v_rel = a.velocity + crossZ(a.omega, ra) - b.velocity - crossZ(b.omega, rb);
+  const Vec2 f = -law.attraction(-c.delta, v_rel.dot(n)) * n;
   c.fx += f.x();
   c.fy += f.y();
-  c.tau_a += cross(p - centre_a, f);
-  c.tau_b -= cross(p - centre_b, f);
+  c.tau_a += cross(ra, f);
+  c.tau_b -= cross(rb, f);
 }
 
 }  // namespace rods::laws
