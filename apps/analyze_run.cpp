@@ -7,22 +7,58 @@
 #include <map>
 #include <stdexcept>
 
+#include "checkpoint.hpp"
+#include "hash64.hpp"
 #include "hdf5_file.hpp"
+#include "state_hash.hpp"
 
 namespace rods {
 
 using analysis::Packing;
 
-Packing packingFromRunFile(const std::string& path) {
-  const h5::File f(path, h5::File::ReadOnly);
+namespace {
+
+const h5::File& requireFinal(const h5::File& f, const std::string& path) {
   if (!f.exists("/final"))
     throw std::runtime_error("run file '" + path + "' has no /final state (the run did not finish; rods resume it)");
-  Packing p;
+  return f;
+}
+
+// Box width, rho and g from the run's scene.
+void setSceneUnits(const h5::File& f, Packing& p) {
   const double d = f.attributeReal("/scene", "particles.aspect_ratio");
   const double width = f.attributeReal("/scene", "box.width");
   p.box_width = width > 0 ? width : 20.0 * d;
   p.density = f.attributeReal("/scene", "model.density");
   p.gravity = f.attributeReal("/scene", "model.gravity");
+}
+
+}  // namespace
+
+std::string finalCheckpointOf(const std::string& path) {
+  const h5::File f(path, h5::File::ReadOnly);
+  requireFinal(f, path);
+  const std::string hash = f.attributeText("/final", "state_hash");
+  const std::string run_dir = std::filesystem::path(path).parent_path().string();
+  const CheckpointFolder folder(run_dir.empty() ? "." : run_dir);
+  for (const std::string& file : folder.newestFirst()) {
+    try {
+      const Checkpoint c = readCheckpoint(file);
+      if (hex64(stateHash(c.world)) == hash) return file;
+    } catch (const CheckpointError&) {
+      continue;  // a damaged older file: keep looking
+    }
+  }
+  throw std::runtime_error("no checkpoint in " + folder.dir() + " holds the final state of " + path +
+                           " (state_hash " + hash + "), which time averaging continues; analyse "
+                           "without it with --average 0");
+}
+
+Packing packingFromRunFile(const std::string& path) {
+  const h5::File f(path, h5::File::ReadOnly);
+  requireFinal(f, path);
+  Packing p;
+  setSceneUnits(f, p);
   const std::vector<double> pos = f.readReal("/final/position");
   p.theta = f.readReal("/final/theta");
   p.aspect_ratio = f.readReal("/final/aspect_ratio");
@@ -83,8 +119,19 @@ std::vector<double> reals(const std::vector<T>& v) {
 
 }  // namespace
 
-AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisOptions& options) {
-  const Packing p = packingFromRunFile(path);
+AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisOptions& options,
+                              const AveragingRequest& averaging) {
+  AveragingReport report;
+  Packing p;
+  if (averaging.seconds > 0) {
+    const Checkpoint c = readCheckpoint(finalCheckpointOf(path));
+    p = averagedPacking(c.world, averaging.seconds, averaging.threads, report);
+    const h5::File f(path, h5::File::ReadOnly);
+    setSceneUnits(f, p);
+    analysis::validate(p);
+  } else {
+    p = packingFromRunFile(path);
+  }
   const analysis::AnalysisResult r = analysis::analyzePacking(p, options);
 
   // The coarse-grained field's pressure averaged per RVE row, beside the RVE pressure.
@@ -124,6 +171,16 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   attr("bulk_x1", r.bulk.x1);
   attr("bulk_y1", r.bulk.y1);
   attr("stress_unit", analysis::stressUnit(p));
+  // 0: the instantaneous /final state; otherwise the Hann-weighted window that was averaged.
+  attr("average_seconds", averaging.seconds > 0 ? report.seconds : 0.0);
+  if (averaging.seconds > 0) {
+    f.setAttribute("/analysis", "average_steps", static_cast<std::int64_t>(report.steps));
+    attr("average_ke_start", report.ke_start);
+    attr("average_ke_end", report.ke_end);
+    attr("force_residual_median", report.residual_median);
+    attr("force_residual_instantaneous_median", report.residual_start_median);
+    attr("force_residual_p90", report.residual_p90);
+  }
   attr("janssen_sigma_m", r.janssen.sigma_m);
   attr("janssen_sigma_m_error", r.janssen.sigma_m_error);
   attr("janssen_h_s", r.janssen.h_s);
@@ -163,6 +220,8 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   s.rods = p.rodCount();
   s.bulk_fraction = r.bulk_fraction;
   s.janssen = r.janssen;
+  s.averaged = averaging.seconds > 0;
+  s.averaging = report;
   s.csv_dir = (std::filesystem::path(path).parent_path() / "analysis").string();
   std::filesystem::create_directories(s.csv_dir);
   writeCsv(s.csv_dir + "/density.csv", {"height_over_ymax", "area_fraction"}, {r.density.y_centre, r.density.fraction});
@@ -173,9 +232,10 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
            {r.pressure.depth, r.pressure.pressure, reals(r.pressure.rods), field_at_profile});
   writeCsv(s.csv_dir + "/summary.csv",
            {"aspect_ratio", "bond_number", "rods", "bulk_fraction", "sigma_m", "sigma_m_error", "h_s_over_W",
-            "h_s_error", "janssen_converged"},
+            "h_s_error", "janssen_converged", "average_seconds", "force_residual_median"},
            {{s.aspect_ratio}, {s.bond_number}, {double(s.rods)}, {s.bulk_fraction}, {r.janssen.sigma_m},
-            {r.janssen.sigma_m_error}, {r.janssen.h_s}, {r.janssen.h_s_error}, {double(r.janssen.converged)}});
+            {r.janssen.sigma_m_error}, {r.janssen.h_s}, {r.janssen.h_s_error}, {double(r.janssen.converged)},
+            {s.averaged ? report.seconds : 0.0}, {s.averaged ? report.residual_median : NAN}});
   return s;
 }
 

@@ -5,11 +5,19 @@
 #include <string>
 
 #include "analyze.hpp"
+#include "averaged_packing.hpp"
 
 namespace rods {
 
 // The final packing of a run file (/final with its contacts and the scene's box, rho and g).
 analysis::Packing packingFromRunFile(const std::string& run_file);
+
+// Time averaging of the final state (averaged_packing.hpp): seconds > 0 continues the run's final
+// checkpoint for that long and analyses the averaged network; 0 analyses /final as it is.
+struct AveragingRequest {
+  double seconds = 0;
+  int threads = 0;  // 0: all cores
+};
 
 struct AnalyzeSummary {
   double aspect_ratio = 0, bond_number = 0;
@@ -17,8 +25,15 @@ struct AnalyzeSummary {
   double bulk_fraction = 0;
   analysis::JanssenFit janssen;  // h_s in units of W
   std::string csv_dir;
+  bool averaged = false;
+  AveragingReport averaging;  // when averaged
 };
 
-AnalyzeSummary analyzeRunFile(const std::string& run_file, const analysis::AnalysisOptions& options = {});
+// The run's final checkpoint: the newest in RUN_DIR/checkpoints whose state hash is /final's.
+// Throws std::runtime_error naming what is missing.
+std::string finalCheckpointOf(const std::string& run_file);
+
+AnalyzeSummary analyzeRunFile(const std::string& run_file, const analysis::AnalysisOptions& options = {},
+                              const AveragingRequest& averaging = {});
 
 }  // namespace rods

@@ -18,9 +18,11 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include "analyze_run.hpp"
 #include "checkpoint.hpp"
 #include "hdf5_file.hpp"
 #include "scene_config.hpp"
@@ -160,6 +162,17 @@ int intKey(const toml::table& c, const std::string& key, int def, int lo, int hi
   return static_cast<int>(*v);
 }
 
+double realKey(const toml::table& c, const std::string& key, double def, double lo, double hi,
+               const std::string& src, const std::string& meaning) {
+  const toml::node* n = c.get(key);
+  if (!n) return def;
+  const std::optional<double> v = n->value<double>();  // integers are accepted as reals
+  if (!v || !(*v >= lo && *v <= hi))
+    throw ConfigError(src + ": campaign." + key + " = " + show(*n) + ": must be a number from " + tomlReal(lo) +
+                      " to " + tomlReal(hi) + " (" + meaning + ")");
+  return *v;
+}
+
 std::string textKey(const toml::table& c, const std::string& key, const std::string& src, bool required,
                     const std::string& def) {
   const toml::node* n = c.get(key);
@@ -212,11 +225,13 @@ Campaign parseCampaign(const std::string& text, const std::string& src) {
   const toml::table* ct = root["campaign"].as_table();
   if (!ct) throw ConfigError(src + ": the [campaign] table is missing");
   static const std::set<std::string> known = {"name", "out", "aspect_ratios", "bond_numbers",
-                                              "seeds", "parallel_runs", "threads_per_run"};
+                                              "seeds", "parallel_runs", "threads_per_run",
+                                              "average_seconds"};
   for (const auto& [k, node] : *ct)
     if (!known.count(std::string(k.str())))
       throw ConfigError(src + ": unknown key 'campaign." + std::string(k.str()) +
-                        "': allowed are name, out, aspect_ratios, bond_numbers, seeds, parallel_runs, threads_per_run");
+                        "': allowed are name, out, aspect_ratios, bond_numbers, seeds, parallel_runs, threads_per_run, "
+                        "average_seconds");
 
   Campaign c;
   c.source = src;
@@ -230,6 +245,8 @@ Campaign parseCampaign(const std::string& text, const std::string& src) {
   rejectDuplicates(c.seeds, src + ": campaign.seeds");
   c.parallel_runs = intKey(*ct, "parallel_runs", 1, 1, 256, src, "runs at once, each a separate process");
   c.threads_per_run = intKey(*ct, "threads_per_run", 1, 0, 4096, src, "worker threads of each run; 0: all cores");
+  c.average_seconds = realKey(*ct, "average_seconds", kDefaultAveragingSeconds, 0.0, 1e6, src,
+                              "time averaging of each final state before its stress analysis; 0: none");
 
   // Each grid value on its own first, so that the message names the list it came from.
   for (double d : c.aspect_ratios) {
@@ -354,7 +371,8 @@ std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods)
             if (changeableOnResume(a.substr(0, a.find('=')))) r.simulate.insert(r.simulate.end(), {"--set", a});
           r.simulate.insert(r.simulate.end(), {"--threads", threads, "--quiet"});
         }
-        if (r.state != RunState::Done) r.analyze = {rods, "analyze", run_file};
+        if (r.state != RunState::Done)
+          r.analyze = {rods, "analyze", run_file, "--average", tomlReal(c.average_seconds), "--threads", threads};
         plan.push_back(std::move(r));
       }
   return plan;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "averaged_packing.hpp"
+
 namespace rods {
 
 // A parsed and validated campaign file (format in examples/campaign_reduced.toml).
@@ -19,6 +21,7 @@ struct Campaign {
   std::vector<std::int64_t> seeds;
   int parallel_runs = 1;    // children at once
   int threads_per_run = 1;  // --threads of each child (0: all cores)
+  double average_seconds = kDefaultAveragingSeconds;  // rods analyze --average of each finished run
   std::vector<std::string> scene_sets;  // "section.key=value" (TOML value), applied to every run
 };
 

@@ -70,10 +70,19 @@ int resume(const std::string& path, const std::vector<std::string>& sets, int th
   return report(rods::resumeDeposition(path, sets, o), path);
 }
 
-int analyze(const std::vector<std::string>& paths) {
+int analyze(const std::vector<std::string>& paths, double average_seconds, int threads) {
   for (const std::string& given : paths) {
     const std::string path = std::filesystem::is_directory(given) ? given + "/run.h5" : given;
-    const rods::AnalyzeSummary s = rods::analyzeRunFile(path);
+    if (average_seconds > 0) {
+      std::printf("%s: averaging the final state over %g s (Hann window)...\n", path.c_str(), average_seconds);
+      std::fflush(stdout);
+    }
+    const rods::AnalyzeSummary s = rods::analyzeRunFile(path, {}, {average_seconds, threads});
+    if (s.averaged)
+      std::printf("  %llu steps; KE/rod %.2e -> %.2e; force balance, median over rods of |sum F + m g|: "
+                  "%.2g m g instantaneous, %.2g m g averaged (90th percentile %.2g m g)\n",
+                  static_cast<unsigned long long>(s.averaging.steps), s.averaging.ke_start, s.averaging.ke_end,
+                  s.averaging.residual_start_median, s.averaging.residual_median, s.averaging.residual_p90);
     std::printf("%s: %d rods, d = %g, Bo = %g: bulk area fraction %.4f; Janssen sigma_m = %.4g +- %.2g rho g W, "
                 "h_s/W = %.3g +- %.2g%s; wrote /analysis and %s/*.csv\n",
                 path.c_str(), s.rods, s.aspect_ratio, s.bond_number, s.bulk_fraction, s.janssen.sigma_m,
@@ -147,6 +156,15 @@ int main(int argc, char** argv) {
   std::vector<std::string> analyze_paths;
   CLI::App* ana = app.add_subcommand("analyze", "the paper's measurements of finished runs: /analysis in run.h5 and CSV files");
   ana->add_option("runs", analyze_paths, "run files or run folders")->required();
+  double analyze_average = rods::kDefaultAveragingSeconds;
+  int analyze_threads = 0;
+  ana->add_option("--average", analyze_average,
+                  "seconds over which the final state is continued and time-averaged before the stress "
+                  "analysis (needs the final checkpoint; 0: analyse /final as it is)")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  ana->add_option("--threads", analyze_threads, "worker threads for the averaging (0: all cores)")
+      ->check(CLI::Range(0, 4096));
 
   std::string campaign_path;
   bool campaign_dry = false, campaign_quiet = false;
@@ -169,7 +187,7 @@ int main(int argc, char** argv) {
       return deposit(scene_path, sets, threads, out, quiet, dt, allow_unsafe_dt);
     }
     if (*res) return resume(resume_path, resume_sets, resume_threads, resume_quiet);
-    if (*ana) return analyze(analyze_paths);
+    if (*ana) return analyze(analyze_paths, analyze_average, analyze_threads);
     if (*cam)
       return rods::runCampaign(campaign_path, std::filesystem::canonical("/proc/self/exe").string(),
                                {campaign_quiet, campaign_dry});

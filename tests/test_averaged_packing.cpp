@@ -1,0 +1,77 @@
+// Time-averaged packings (apps/averaged_packing): a ringing contact averages to its static force.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "averaged_packing.hpp"
+#include "support.hpp"
+
+using namespace rods;
+using namespace rods::test;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+namespace {
+
+// A d = 5 rod flat on the floor (top face y = 0), dropped from `lift` above its resting height
+// with no dashpots: it bounces on its two Hertz contacts for ever.
+World bouncingRod(double lift) {
+  ModelParams p = bareParams();
+  p.gravity = Vec2(0, -10.0);
+  World w;
+  w.params = p;
+  w.addWall(Vec2(-100, -0.5), Vec2(100, -0.5));
+  const double m = p.density * areaMoments(makeRod(5)).area;
+  const double delta_eq = std::pow(0.5 * m * 10.0 / p.k_n, 2.0 / 3.0);
+  w.addParticle(w.addShape(makeRod(5)), Vec2(0, 0.5 - delta_eq + lift), 0.0);
+  SerialStepper s(w);
+  s.run(1000);  // fill the contact list (and start the oscillation)
+  return w;
+}
+
+}  // namespace
+
+TEST_CASE("the average of an undamped bouncing rod's contact forces is its weight, shared",
+          "[averaging]") {
+  World w = bouncingRod(2e-4);  // ~ delta_eq: the contacts open and close every period
+  const double m = w.particles.mass[w.particles.first_mobile], mg = m * 10.0;
+  AveragingReport report;
+  const analysis::Packing p = averagedPacking(w, 0.2, 1, report);
+  REQUIRE(p.rodCount() == 1);
+  REQUIRE(p.contactCount() == 2);
+  INFO("instantaneous residual " << report.residual_start_median << " mg, averaged " << report.residual_median);
+  CHECK(report.steps == 40000);
+  CHECK(report.residual_start_median > 0.1);  // the state averaging started from is far off
+  CHECK(report.residual_median < 1e-3);
+  for (int c = 0; c < 2; ++c) {
+    CHECK_THAT(p.fy[c], WithinRel(0.5 * mg, 2e-3));  // the force on the rod (a; the wall is b)
+    CHECK_THAT(p.fx[c], WithinAbs(0.0, 1e-9 * mg));
+    CHECK(p.b[c] == -1);
+    CHECK_THAT(std::abs(p.px[c]), WithinRel(2.0, 1e-9));  // under the two vertices
+  }
+  CHECK_THAT(p.x[0], WithinAbs(0.0, 1e-12));
+  CHECK_THAT(p.aspect_ratio[0], WithinRel(5.0, 1e-12));
+}
+
+TEST_CASE("averaging a rod at rest changes nothing", "[averaging]") {
+  ModelParams params;  // with the paper's dashpots: the drop is damped out first
+  World w;
+  w.params = params;
+  w.addWall(Vec2(-100, -0.5), Vec2(100, -0.5));
+  w.addParticle(w.addShape(makeRod(5)), Vec2(0, 0.5), 0.0);
+  SerialStepper s(w);
+  s.run(static_cast<std::uint64_t>(0.3 / params.dt));
+  const double y_rest = w.particles.y[0][w.particles.first_mobile];
+  AveragingReport report;
+  const analysis::Packing p = averagedPacking(w, 0.01, 1, report);
+  CHECK(report.residual_start_median < 1e-6);
+  CHECK(report.residual_median < 1e-6);
+  CHECK_THAT(p.y[0], WithinAbs(y_rest, 1e-9));
+}
+
+TEST_CASE("an averaging window shorter than two steps is refused", "[averaging]") {
+  World w = bouncingRod(0.0);
+  AveragingReport report;
+  CHECK_THROWS_WITH(averagedPacking(w, 1e-7, 1, report), Catch::Contains("shorter than two time steps"));
+  CHECK_THROWS_WITH(averagedPacking(w, 0.0, 1, report), Catch::Contains("positive"));
+}
