@@ -267,6 +267,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
 
   GraphOptions go;
   go.threads = opt.threads >= 0 ? opt.threads : static_cast<int>(scene.integer("run.threads"));
+  go.analysis = scene.flag("output.in_situ");  // the analysis node exists only when asked for
   GraphStepper stepper(w, go);
 
   const int total = static_cast<int>(scene.integer("particles.count"));
@@ -361,8 +362,14 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
       const int n = w.particles.mobileCount();
       pr.ke = n > 0 ? w.kineticEnergy() / n : 0;
       if (const std::string why = energyProblem(w, pr, stepper.lastStats()); !why.empty()) throw unstable(why);
-      out.appendSeries({w.time, double(feeder.inserted()), pr.ke, double(stepper.lastStats().contacts),
-                        stepper.lastStats().max_overlap, steps_per_s});
+      SeriesRow row{w.time, double(feeder.inserted()), pr.ke, double(stepper.lastStats().contacts),
+                    stepper.lastStats().max_overlap, steps_per_s};
+      if (go.analysis) {
+        const InSituAnalysis& an = stepper.lastAnalysis();
+        row.coordination = an.coordination(n);
+        row.kinetic_rotational = n > 0 ? an.kinetic_rotational / n : 0;
+      }
+      out.appendSeries(row);
       if (pr.feed_end_time >= 0) {
         pr.ke_ref = std::max(pr.ke_ref, pr.ke);  // the peak after the last insertion (late rods still fall)
         char why[160];

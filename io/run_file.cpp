@@ -14,7 +14,14 @@
 namespace rods {
 
 namespace {
-const char* kSeries[] = {"time", "inserted", "kinetic_energy", "contacts", "max_overlap", "steps_per_second"};
+const char* kSeries[] = {"time", "inserted", "kinetic_energy", "contacts", "max_overlap", "steps_per_second",
+                         "coordination", "kinetic_rotational"};
+constexpr std::size_t kBaseSeries = 6;  // the rest only with output.in_situ
+double SeriesRow::*const kSeriesMembers[] = {&SeriesRow::time, &SeriesRow::inserted, &SeriesRow::kinetic_energy,
+                                             &SeriesRow::contacts, &SeriesRow::max_overlap,
+                                             &SeriesRow::steps_per_second, &SeriesRow::coordination,
+                                             &SeriesRow::kinetic_rotational};
+static_assert(std::size(kSeriesMembers) == std::size(kSeries));
 }
 
 RunFile::RunFile(const std::string& path, const SceneConfig& scene, const std::string& run_id)
@@ -26,6 +33,7 @@ RunFile::RunFile(const std::string& path, const SceneConfig& scene, const std::s
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   file_.setAttribute("/", "created", std::string(stamp));
   file_.setAttribute("/", "run_id", run_id);
+  in_situ_ = scene.flag("output.in_situ");
   writeScene(scene);
   file_.createGroup("/snapshots");
   file_.createGroup("/series");
@@ -33,6 +41,7 @@ RunFile::RunFile(const std::string& path, const SceneConfig& scene, const std::s
 }
 
 RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path, h5::File::ReadWrite) {
+  in_situ_ = scene.flag("output.in_situ");
   writeScene(scene);
   for (const std::string& name : file_.children("/snapshots")) {
     const std::string g = "/snapshots/" + name;
@@ -64,13 +73,16 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
     }
     try {
       std::vector<std::vector<double>> columns;
-      for (const char* s : kSeries) {
+      std::vector<const char*> names;
+      for (std::size_t k = 0; k < std::size(kSeries); ++k)
+        if (k < kBaseSeries || old.exists(std::string("/series/") + kSeries[k])) names.push_back(kSeries[k]);
+      for (const char* s : names) {
         std::vector<double> v = old.readReal(std::string("/series/") + s);
         if (v.size() < series_rows) throw std::runtime_error("only " + std::to_string(v.size()) + " rows of " + s);
         v.resize(series_rows);
         columns.push_back(std::move(v));
       }
-      for (std::size_t k = 0; k < columns.size(); ++k) fresh.appendReal(std::string("/series/") + kSeries[k], columns[k]);
+      for (std::size_t k = 0; k < columns.size(); ++k) fresh.appendReal(std::string("/series/") + names[k], columns[k]);
     } catch (const std::exception& e) {
       lost += (lost.empty() ? "" : "; ") + std::string("the time series (") + e.what() + ")";
     }
@@ -140,12 +152,10 @@ void RunFile::appendSeries(const SeriesRow& r) { pending_.push_back(r); }
 
 void RunFile::writePendingSeries() {
   if (pending_.empty()) return;
-  double SeriesRow::*const members[] = {&SeriesRow::time, &SeriesRow::inserted, &SeriesRow::kinetic_energy,
-                                        &SeriesRow::contacts, &SeriesRow::max_overlap, &SeriesRow::steps_per_second};
-  static_assert(std::size(members) == std::size(kSeries));
   std::vector<double> column(pending_.size());
-  for (std::size_t k = 0; k < std::size(kSeries); ++k) {
-    for (std::size_t r = 0; r < pending_.size(); ++r) column[r] = pending_[r].*members[k];
+  const std::size_t columns = in_situ_ ? std::size(kSeries) : kBaseSeries;
+  for (std::size_t k = 0; k < columns; ++k) {
+    for (std::size_t r = 0; r < pending_.size(); ++r) column[r] = pending_[r].*kSeriesMembers[k];
     file_.appendReal(std::string("/series/") + kSeries[k], column);
   }
   series_rows_ += pending_.size();

@@ -5,7 +5,7 @@
 //   /snapshots/NNNNNN attrs time, step, count; position (n x 2), velocity (n x 2), theta, omega,
 //                     aspect_ratio (n), id (n, uint32)
 //   /series/<name>    1D extendible: time, inserted, kinetic_energy, contacts, max_overlap,
-//                     steps_per_second
+//                     steps_per_second [, coordination, kinetic_rotational with output.in_situ]
 //   /final            the last state (as a snapshot; attrs stop_reason, wall_seconds, state_hash) plus /final/contacts: key, a, b (ids),
 //                     normal (n x 2), point (n x 2), overlap, force (n x 2)
 #include <string>
@@ -22,6 +22,8 @@ inline constexpr const char* kRodsVersion = "0.3.0";
 
 struct SeriesRow {
   double time, inserted, kinetic_energy, contacts, max_overlap, steps_per_second;
+  // In-situ columns, written only when the scene asks for them (output.in_situ).
+  double coordination = 0, kinetic_rotational = 0;
 };
 
 class RunFile {
@@ -57,6 +59,7 @@ class RunFile {
   void writePendingSeries();
   h5::File file_;
   std::vector<XdmfSnapshot> snapshots_;
+  bool in_situ_ = false;            // the in-situ series columns exist
   std::size_t series_rows_ = 0;     // rows in the file
   std::vector<SeriesRow> pending_;  // rows not written yet
 };

@@ -49,6 +49,8 @@ std::vector<ParamSpec> makeTable() {
       {"output.series_interval", 0.01, "simulated seconds between time-series rows", 0, inf, true},
       {"output.progress_interval", 2.0, "wall seconds between progress lines", 0, inf, true},
       {"output.picture", true, "write an SVG picture of the final packing"},
+      {"output.in_situ", false, "in-situ measurements by the step graph's analysis node: /series columns "
+                                "coordination (neighbours per rod) and kinetic_rotational (per rod)"},
       {"run.seed", I{1}, "random seed of the feed", 0, 9.2e18},
       {"run.threads", I{0}, "worker threads; 0: all cores", 0, 4096},
   };
@@ -253,6 +255,7 @@ void SceneConfig::validate() const {
 }
 
 bool changeableOnResume(const std::string& key) {
+  if (key == "output.in_situ") return false;  // it decides which /series columns exist
   const std::string section = key.substr(0, key.find('.'));
   return section == "output" || section == "stop" || section == "checkpoint" || key == "run.threads";
 }

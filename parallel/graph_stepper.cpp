@@ -61,7 +61,8 @@ struct Band {
   std::vector<SpringRecord> springs_prev, springs_next;
   std::int32_t bad_particle = -1;  // non-finite or outside the box after predict
   bool left_domain = false;        // a box outside the layout's domain: lay out again
-  double kinetic_energy = 0;
+  double kinetic_energy = 0, kinetic_rotational = 0;  // analysis node
+  std::uint64_t contacts_in_range = 0, rod_pairs = 0, wall_pairs = 0;
 };
 
 }  // namespace
@@ -504,9 +505,32 @@ void GraphStepper::Impl::correct(int b, const Integrator& integrator) {
 void GraphStepper::Impl::analysis(int b) {
   const ParticleStore& p = w.particles;
   const double dt = w.params.dt;
-  double e = 0;
-  for (const std::int32_t i : bands[b].owned_next) e += p.kineticEnergy(i, dt);
-  bands[b].kinetic_energy = e;
+  Band& band = bands[b];
+  double e = 0, e_rot = 0;
+  for (const std::int32_t i : band.owned_next) {
+    e += p.kineticEnergy(i, dt);
+    const double om = p.th[1][i] / dt;
+    e_rot += 0.5 * om * om / p.inv_inertia[i];
+  }
+  band.kinetic_energy = e;
+  band.kinetic_rotational = e_rot;
+  // A pair's features are found together, so they sit next to each other in this band's
+  // key-sorted list: count neighbours once per pair.
+  const double in_range = -w.params.contactRange();
+  std::uint64_t in = 0, rod_pairs = 0, wall_pairs = 0;
+  std::int32_t last_a = -1, last_b = -1;
+  for (const Contact& c : band.contacts) {
+    if (c.delta < in_range) continue;
+    ++in;
+    if (c.a == last_a && c.b == last_b) continue;
+    last_a = c.a;
+    last_b = c.b;
+    if (p.isFixed(c.a) || p.isFixed(c.b)) ++wall_pairs;
+    else ++rod_pairs;
+  }
+  band.contacts_in_range = in;
+  band.rod_pairs = rod_pairs;
+  band.wall_pairs = wall_pairs;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -663,7 +687,10 @@ void GraphStepper::step() {
     st.max_overlap = std::max(st.max_overlap, b.stats.max_overlap);
     if (bad < 0 && b.bad_particle >= 0) bad = b.bad_particle;
     an.kinetic_energy += b.kinetic_energy;
-    an.contacts += b.contacts.size();
+    an.kinetic_rotational += b.kinetic_rotational;
+    an.contacts += b.contacts_in_range;
+    an.rod_pairs += b.rod_pairs;
+    an.wall_pairs += b.wall_pairs;
     b.owned.swap(b.owned_next);
     if (m.features.friction) b.springs_prev.swap(b.springs_next);
     m.relayout_wanted |= b.left_domain;

@@ -32,9 +32,15 @@ struct GraphOptions {
                               // not depend on it
 };
 
+// Computed by the graph's analysis node (GraphOptions::analysis) from the step's state.
 struct InSituAnalysis {
-  double kinetic_energy = 0;
-  std::uint64_t contacts = 0;
+  double kinetic_energy = 0;      // translation and rotation
+  double kinetic_rotational = 0;  // its rotational part
+  std::uint64_t contacts = 0;     // feature contacts within range (gap <= d_c, or touching)
+  std::uint64_t rod_pairs = 0;    // rod-rod pairs with at least one such contact
+  std::uint64_t wall_pairs = 0;   // rod-wall pairs with at least one such contact
+  // Mean number of neighbours (rods and walls) per rod in contact range.
+  double coordination(int rods) const { return rods > 0 ? double(2 * rod_pairs + wall_pairs) / rods : 0.0; }
 };
 
 class GraphStepper {

@@ -91,3 +91,58 @@ TEST_CASE("the same scene and seed give the same deposit; threads do not matter"
   CHECK(a == finalPositions(2, "rods-test-det-2"));
   CHECK(a == finalPositions(3, "rods-test-det-3"));
 }
+
+TEST_CASE("output.in_situ adds coordination and rotational energy to the series, through a resume",
+          "[deposition][in-situ]") {
+  auto run = [](const std::string& name, bool in_situ, std::uint64_t first_leg) {
+    const std::string dir = (std::filesystem::temp_directory_path() / name).string();
+    std::filesystem::remove_all(dir);
+    DepositionOptions o;
+    o.out_dir = dir;
+    o.quiet = true;
+    o.threads = 2;
+    SceneConfig c = tinyScene(0.8);
+    c.set("output.picture=false");
+    c.set(std::string("output.in_situ=") + (in_situ ? "true" : "false"));
+    if (first_leg > 0) {
+      c.set("stop.max_steps=" + std::to_string(first_leg));
+      runDeposition(c, o);
+      return resumeDeposition(dir, {"stop.max_steps=0"}, o).run_file;
+    }
+    return runDeposition(c, o).run_file;
+  };
+  const std::string plain = run("rods-test-insitu-off", false, 0);
+  const std::string whole = run("rods-test-insitu-on", true, 0);
+  const std::string resumed = run("rods-test-insitu-resumed", true, 60000);
+  {
+    const h5::File f(plain, h5::File::ReadOnly);
+    CHECK_FALSE(f.exists("/series/coordination"));
+    CHECK_FALSE(f.exists("/series/kinetic_rotational"));
+  }
+  const h5::File f(whole, h5::File::ReadOnly);
+  const std::size_t rows = f.length("/series/time");
+  REQUIRE(f.length("/series/coordination") == rows);
+  REQUIRE(f.length("/series/kinetic_rotational") == rows);
+  const auto z = f.readReal("/series/coordination");
+  const auto ke = f.readReal("/series/kinetic_energy"), ke_rot = f.readReal("/series/kinetic_rotational");
+  for (std::size_t r = 0; r < rows; ++r) CHECK(ke_rot[r] <= ke[r] * (1 + 1e-12));
+  // A neighbour pair holds 1 to 4 feature contacts (2 with a wall) and counts twice in z N (once
+  // for a wall): contacts / 2 <= z N <= 2 contacts.
+  const auto contacts = f.readReal("/series/contacts");
+  const double n = 12;
+  for (std::size_t r = 0; r < rows; ++r) {
+    CHECK(z[r] * n <= 2 * contacts[r] + 1e-9);
+    CHECK(z[r] * n >= 0.5 * contacts[r] - 1e-9);
+  }
+  CHECK(*std::max_element(z.begin(), z.end()) > 0.0);  // the rods landed
+  // The analysis node does not change the physics, and a resume keeps the columns.
+  const h5::File p(plain, h5::File::ReadOnly), q(resumed, h5::File::ReadOnly);
+  CHECK(f.readReal("/final/position") == p.readReal("/final/position"));
+  CHECK(q.readReal("/series/coordination") == z);
+  CHECK(q.readReal("/series/kinetic_rotational") == ke_rot);
+}
+
+TEST_CASE("output.in_situ cannot change on resume", "[deposition][in-situ]") {
+  CHECK_FALSE(changeableOnResume("output.in_situ"));
+  CHECK(changeableOnResume("output.picture"));
+}

@@ -114,14 +114,41 @@ TEST_CASE("the graph leaves out what the scene does not need", "[graph][pruning]
   CHECK(names(0, 0, true) == with({"analysis"}));
 }
 
-TEST_CASE("in-situ analysis reports the kinetic energy and contact count", "[graph]") {
-  World w = kickedPile(200, 0, 0.5);
+TEST_CASE("in-situ analysis reports kinetic energy, contacts and coordination", "[graph]") {
+  const double bo = GENERATE(0.0, 1e3);
+  World w = kickedPile(200, bo, 0.5);
   GraphOptions o;
   o.analysis = true;
+  o.threads = 2;
   GraphStepper g(w, o);
-  g.run(10);
-  CHECK(g.lastAnalysis().kinetic_energy == Approx(w.kineticEnergy()).epsilon(1e-12));
-  CHECK(g.lastAnalysis().contacts == g.lastStats().contacts);
+  g.run(200);
+  g.syncWorld();
+  const InSituAnalysis& an = g.lastAnalysis();
+  CHECK(an.kinetic_energy == Approx(w.kineticEnergy()).epsilon(1e-12));
+  CHECK(an.contacts == g.lastStats().contacts);
+  // Brute force from the world's contact list: rotational energy, in-range contacts, pairs.
+  const ParticleStore& p = w.particles;
+  double e_rot = 0;
+  for (int i = p.first_mobile; i < p.size(); ++i) {
+    const double om = p.angularVelocity(i, w.params.dt);
+    e_rot += 0.5 * om * om / p.inv_inertia[i];
+  }
+  std::set<std::pair<std::uint32_t, std::uint32_t>> rods, walls;
+  std::uint64_t in = 0;
+  for (const Contact& c : w.contacts) {
+    if (c.delta < -w.params.contactRange()) continue;
+    ++in;
+    const auto key = std::make_pair(p.id[c.a], p.id[c.b]);
+    (p.isFixed(c.a) || p.isFixed(c.b) ? walls : rods).insert(key);
+  }
+  INFO("Bo " << bo << ": " << in << " contacts in range, " << w.contacts.size() << " detected");
+  CHECK(an.kinetic_rotational == Approx(e_rot).epsilon(1e-12));
+  CHECK(an.contacts == in);
+  CHECK(an.rod_pairs == rods.size());
+  CHECK(an.wall_pairs == walls.size());
+  CHECK(rods.size() > 100);
+  CHECK(an.coordination(p.mobileCount()) == Approx(double(2 * rods.size() + walls.size()) / p.mobileCount()));
+  if (bo > 0) CHECK(w.contacts.size() > in);  // pairs detected just beyond d_c are not counted
 }
 
 TEST_CASE("tiling edge cases match the serial stepper", "[graph][edges]") {
