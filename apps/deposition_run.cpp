@@ -483,12 +483,18 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
     throw ConfigError("resume: '" + path + "' is neither a run folder nor a checkpoint file");
   }
   const std::string run_path = run_dir + "/run.h5";
-  std::string run_id, run_problem;
+  std::string run_id, run_problem, run_version;
   try {
     run_id = RunFile::runIdOf(run_path);
+    run_version = h5::File(run_path, h5::File::ReadOnly).attributeText("/", "version");
   } catch (const std::exception& e) {
     run_problem = e.what();
   }
+  if (!run_version.empty() && run_version != kRodsVersion)
+    std::fprintf(stderr,
+                 "rods: warning: %s was started by rods %s and is continued by rods %s; where their physics "
+                 "differs (docs/model.md), the continuation is not what either version alone would give\n",
+                 run_path.c_str(), run_version.c_str(), kRodsVersion);
 
   std::optional<Checkpoint> ck;
   std::string used;

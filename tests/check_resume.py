@@ -107,4 +107,11 @@ p = run(["resume", d, "--set", "model.friction=0.1"], check=2)
 assert "model.friction: 0.5 -> 0.1" in p.stderr, p.stderr
 run(["resume", d, "--set", "stop.max_steps=110000", "--quiet"])
 assert final_hash(d)[1] == 110000
+
+# 5. A run started by another version of rods resumes with a warning naming both versions.
+with h5py.File(os.path.join(d, "run.h5"), "r+") as f:
+    f.attrs["version"] = "0.0.1"
+p = run(["resume", d, "--set", "stop.max_steps=111000", "--quiet"])
+assert "started by rods 0.0.1 and is continued by rods" in p.stderr, p.stderr
+assert final_hash(d)[1] == 111000
 print("resume checks passed")
