@@ -504,6 +504,7 @@ struct RunResult {
   double d = 0, bo = 0;
   std::int64_t seed = 0, rods = 0;
   double bulk = NAN, sigma_m = NAN, sigma_m_err = NAN, h_s = NAN, h_s_err = NAN, wall = NAN;
+  double average_seconds = 0, residual = NAN;  // time averaging and its force balance (m g)
   bool converged = false;
 };
 
@@ -525,6 +526,10 @@ RunResult readResult(const PlannedRun& r) {
   x.h_s_err = a("janssen_h_s_error");
   x.converged = f.attributeInt("/analysis", "janssen_converged") != 0;
   try { x.wall = f.attributeReal("/final", "wall_seconds"); } catch (const std::exception&) {}
+  try {  // absent in analyses written before rods 0.4.0
+    x.average_seconds = a("average_seconds");
+    if (x.average_seconds > 0) x.residual = a("force_residual_median");
+  } catch (const std::exception&) {}
   return x;
 }
 
@@ -550,12 +555,12 @@ std::string meanSd(const std::vector<double>& v) {
 void writeCsv(const std::string& path, const std::vector<RunResult>& rows) {
   std::ofstream o(path);
   o << "run,aspect_ratio,bond_number,seed,rods,bulk_fraction,janssen_sigma_m,janssen_sigma_m_error,"
-       "janssen_h_s,janssen_h_s_error,janssen_converged,wall_seconds\n";
+       "janssen_h_s,janssen_h_s_error,janssen_converged,wall_seconds,average_seconds,force_residual_median\n";
   for (const RunResult& r : rows)
     o << r.name << ',' << num(r.d, "%.10g") << ',' << num(r.bo, "%.10g") << ',' << r.seed << ',' << r.rods << ','
       << num(r.bulk, "%.8g") << ',' << num(r.sigma_m, "%.8g") << ',' << num(r.sigma_m_err, "%.8g") << ','
       << num(r.h_s, "%.8g") << ',' << num(r.h_s_err, "%.8g") << ',' << (r.converged ? 1 : 0) << ','
-      << num(r.wall, "%.1f") << '\n';
+      << num(r.wall, "%.1f") << ',' << num(r.average_seconds, "%.6g") << ',' << num(r.residual, "%.4g") << '\n';
   if (!o) throw std::runtime_error("cannot write " + path);
 }
 
@@ -571,12 +576,14 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
     << clockTime(run_wall) << " (" << c.parallel_runs << " at once, " << c.threads_per_run << " thread(s) each).\n\n"
     << "Mean ± sample standard deviation over the seeds. sigma_m and h_s come from the Janssen fit of "
        "each run's `/analysis` (h_s in units of the box width W) and are averaged over the fits that "
-       "converged.\n\n"
-    << "| d | Bo | N | seeds | bulk volume fraction | sigma_m | h_s / W | Janssen fits converged |\n"
-    << "|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       "converged. Force balance: the median over rods of |sum of contact forces + m g| / m g in the "
+       "network the stresses were measured on (the final state time-averaged over campaign.average_seconds "
+       "= " << c.average_seconds << " s; 0 for a network at rest).\n\n"
+    << "| d | Bo | N | seeds | bulk volume fraction | sigma_m | h_s / W | Janssen fits converged | force balance (m g) |\n"
+    << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (double d : c.aspect_ratios)
     for (double bo : c.bond_numbers) {
-      std::vector<double> bulk, sigma, hs;
+      std::vector<double> bulk, sigma, hs, residual;
       std::set<std::int64_t> ns;
       int n = 0, conv = 0;
       for (const RunResult& r : rows) {
@@ -584,6 +591,7 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
         ++n;
         ns.insert(r.rods);
         bulk.push_back(r.bulk);
+        if (std::isfinite(r.residual)) residual.push_back(r.residual);
         if (r.converged) {
           ++conv;
           sigma.push_back(r.sigma_m);
@@ -594,7 +602,8 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
       std::string nstr;
       for (std::int64_t x : ns) nstr += (nstr.empty() ? "" : ", ") + std::to_string(x);
       o << "| " << compact(d) << " | " << compact(bo) << " | " << nstr << " | " << n << " | " << meanSd(bulk)
-        << " | " << meanSd(sigma) << " | " << meanSd(hs) << " | " << conv << "/" << n << " |\n";
+        << " | " << meanSd(sigma) << " | " << meanSd(hs) << " | " << conv << "/" << n << " | " << meanSd(residual)
+        << " |\n";
     }
   if (!o) throw std::runtime_error("cannot write " + path);
 }
