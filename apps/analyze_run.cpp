@@ -10,6 +10,7 @@
 #include "checkpoint.hpp"
 #include "hash64.hpp"
 #include "hdf5_file.hpp"
+#include "scene_config.hpp"
 #include "state_hash.hpp"
 
 namespace rods {
@@ -34,6 +35,20 @@ void setSceneUnits(const h5::File& f, Packing& p) {
 }
 
 }  // namespace
+
+AveragingRequest parseAveraging(const std::string& text, int threads) {
+  if (text == "auto") return {kDefaultAveragingSeconds, threads, true};
+  std::size_t used = 0;
+  double seconds = NAN;
+  try {
+    seconds = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || !(seconds >= 0) || !std::isfinite(seconds))
+    throw ConfigError("averaging '" + text + "': allowed are \"auto\" (windows of 0.2 s, doubling until "
+                      "the averaged network balances) or seconds >= 0 (0: no averaging)");
+  return {seconds, threads, false};
+}
 
 std::string finalCheckpointOf(const std::string& path) {
   const h5::File f(path, h5::File::ReadOnly);
@@ -124,8 +139,10 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   AveragingReport report;
   Packing p;
   if (averaging.seconds > 0) {
-    const Checkpoint c = readCheckpoint(finalCheckpointOf(path));
-    p = averagedPacking(c.world, averaging.seconds, averaging.threads, report);
+    Checkpoint c = readCheckpoint(finalCheckpointOf(path));
+    p = averaging.automatic ? balancedAveragedPacking(c.world, averaging.seconds, kMaxAveragingWindow,
+                                                      kAveragingTolerance, averaging.threads, report)
+                            : averagedPacking(c.world, averaging.seconds, averaging.threads, report);
     const h5::File f(path, h5::File::ReadOnly);
     setSceneUnits(f, p);
     analysis::validate(p);
@@ -175,6 +192,9 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   attr("average_seconds", averaging.seconds > 0 ? report.seconds : 0.0);
   if (averaging.seconds > 0) {
     f.setAttribute("/analysis", "average_steps", static_cast<std::int64_t>(report.steps));
+    f.setAttribute("/analysis", "average_windows", static_cast<std::int64_t>(report.windows));
+    attr("average_total_seconds", report.total_seconds);
+    attr("average_displacement_median", report.displacement_median);
     attr("average_ke_start", report.ke_start);
     attr("average_ke_end", report.ke_end);
     attr("force_residual_median", report.residual_median);

@@ -13,11 +13,16 @@ namespace rods {
 analysis::Packing packingFromRunFile(const std::string& run_file);
 
 // Time averaging of the final state (averaged_packing.hpp): seconds > 0 continues the run's final
-// checkpoint for that long and analyses the averaged network; 0 analyses /final as it is.
+// checkpoint for that long and analyses the averaged network (automatic: that long first, then
+// doubling until balanced); 0 analyses /final as it is.
 struct AveragingRequest {
   double seconds = 0;
   int threads = 0;  // 0: all cores
+  bool automatic = false;
 };
+
+// Parses the --average / campaign value: "auto" or seconds >= 0; throws ConfigError.
+AveragingRequest parseAveraging(const std::string& text, int threads);
 
 struct AnalyzeSummary {
   double aspect_ratio = 0, bond_number = 0;

@@ -79,7 +79,7 @@ Residual forceResidual(const World& w, const std::vector<int>& rod_of_id, const 
 
 }  // namespace
 
-analysis::Packing averagedPacking(World w, double seconds, int threads, AveragingReport& report) {
+analysis::Packing averagedPacking(World& w, double seconds, int threads, AveragingReport& report) {
   if (!(seconds > 0.0)) throw std::invalid_argument("averaging window must be positive seconds");
   const double dt = w.params.dt;
   const auto steps = static_cast<std::uint64_t>(std::llround(seconds / dt));
@@ -87,7 +87,11 @@ analysis::Packing averagedPacking(World w, double seconds, int threads, Averagin
   ParticleStore& p = w.particles;
   const int m0 = p.first_mobile, n = p.mobileCount();
   std::vector<std::uint32_t> rod_id(n);
-  for (int k = 0; k < n; ++k) rod_id[k] = p.id[m0 + k];
+  std::vector<Vec2> start(n);
+  for (int k = 0; k < n; ++k) {
+    rod_id[k] = p.id[m0 + k];
+    start[k] = p.position(m0 + k);
+  }
 
   std::vector<int> rod_of_id(w.index_of_id.size(), -1);
   std::vector<double> mass(n);
@@ -101,7 +105,7 @@ analysis::Packing averagedPacking(World w, double seconds, int threads, Averagin
 
   GraphStepper stepper(w, GraphOptions{threads});
   report = AveragingReport{};
-  report.seconds = double(steps) * dt;
+  report.seconds = report.total_seconds = double(steps) * dt;
   report.steps = steps;
   report.ke_start = n > 0 ? w.kineticEnergy() / n : 0;
   report.residual_start_median = at_start.median;
@@ -163,12 +167,49 @@ analysis::Packing averagedPacking(World w, double seconds, int threads, Averagin
     out.fy.push_back(fy);
   }
   report.contacts = out.contactCount();
+  std::vector<double> moved(n);
+  for (int r = 0; r < n; ++r) moved[r] = (Vec2(out.x[r], out.y[r]) - start[r]).norm();
+  if (n > 0) {
+    std::nth_element(moved.begin(), moved.begin() + n / 2, moved.end());
+    report.displacement_median = moved[n / 2];
+  }
   const Residual averaged = forceResidual(w, rod_of_id, mass, sums, [w_total](const ContactSum& c) {
     return Vec2(c.fx / w_total, c.fy / w_total);
   });
   report.residual_median = averaged.median;
   report.residual_p90 = averaged.p90;
+  stepper.syncWorld();
   return out;
+}
+
+analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double max_window, double tolerance,
+                                          int threads, AveragingReport& report) {
+  const ParticleStore& ps = w.particles;
+  std::vector<Vec2> start;
+  for (int i = ps.first_mobile; i < ps.size(); ++i) start.push_back(ps.position(i));
+  double total = 0, start_residual = 0, start_ke = 0;
+  double window = first_seconds;
+  for (int k = 1;; ++k, window *= 2) {
+    analysis::Packing p = averagedPacking(w, window, threads, report);
+    total += report.seconds;
+    if (k == 1) {
+      start_residual = report.residual_start_median;
+      start_ke = report.ke_start;
+    }
+    if (report.residual_median <= tolerance || 2 * window > max_window * (1 + 1e-9)) {
+      report.windows = k;
+      report.total_seconds = total;
+      report.residual_start_median = start_residual;  // of the state the averaging started from
+      report.ke_start = start_ke;
+      std::vector<double> moved(start.size());  // from the state the first window started from
+      for (std::size_t r = 0; r < start.size(); ++r) moved[r] = (Vec2(p.x[r], p.y[r]) - start[r]).norm();
+      if (!moved.empty()) {
+        std::nth_element(moved.begin(), moved.begin() + moved.size() / 2, moved.end());
+        report.displacement_median = moved[moved.size() / 2];
+      }
+      return p;
+    }
+  }
 }
 
 }  // namespace rods

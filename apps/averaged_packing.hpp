@@ -16,11 +16,14 @@
 
 namespace rods {
 
-// The default window of `rods analyze` and campaigns: ~10 periods of the slow rocking modes seen
-// in d = 2 piles (45-70 Hz), 40000 steps at dt = 5e-6. On a 200-rod Bo = 1e4 pile the median
-// force imbalance per rod fell from 4.9 m g (instantaneous) to 1.1, 0.035, 0.004 and 0.0009 m g
-// for windows of 0.05, 0.1, 0.2 and 0.4 s.
+// The first window of the automatic averaging: ~10 periods of the slow rocking modes seen in d = 2
+// piles (45-70 Hz), 40000 steps at dt = 5e-6. On a 200-rod Bo = 1e4 pile the median force
+// imbalance per rod fell from 4.9 m g (instantaneous) to 1.1, 0.035, 0.004 and 0.0009 m g for
+// windows of 0.05, 0.1, 0.2 and 0.4 s. Longer rods rock more slowly (a hinge's frequency falls
+// roughly as d^{-3/2}), so the automatic mode doubles the window until the imbalance is small.
 inline constexpr double kDefaultAveragingSeconds = 0.2;
+inline constexpr double kAveragingTolerance = 0.05;  // median |sum F + m g| / m g
+inline constexpr double kMaxAveragingWindow = 1.6;   // seconds: at most 0.2 + 0.4 + ... + 1.6 = 3 s
 
 struct AveragingReport {
   double seconds = 0;               // the window actually averaged
@@ -30,6 +33,11 @@ struct AveragingReport {
   double residual_median = 0, residual_p90 = 0;
   double residual_start_median = 0;  // the same for the instantaneous state averaging started from
   int contacts = 0;                 // feature contacts that carried force in the window
+  // Median distance of the averaged rod centres from where the run ended (w): ~0 for a packing
+  // that only rings, larger when it was still settling (then the averages describe a later state).
+  double displacement_median = 0;
+  int windows = 1;                  // windows tried (automatic mode)
+  double total_seconds = 0;         // simulated in all windows
 };
 
 // Continues w (the run's final state, with its contacts and springs) for `seconds` with the same
@@ -37,6 +45,13 @@ struct AveragingReport {
 // averages: rod positions and angles, contact points and contact forces (a contact absent at a
 // step counts as zero force there). Rods are in the run file's order (mobile particles by dense
 // index at the start), walls are -1. Deterministic: the same state gives the same averages.
-analysis::Packing averagedPacking(World w, double seconds, int threads, AveragingReport& report);
+// w is advanced to the window's end.
+analysis::Packing averagedPacking(World& w, double seconds, int threads, AveragingReport& report);
+
+// Automatic mode: windows of `first_seconds`, then twice as long each time, continuing the state,
+// until the averaged network's median force imbalance is at most `tolerance` m g or the window
+// reached `max_window` seconds; returns the last window's packing (report.windows, total_seconds).
+analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double max_window, double tolerance,
+                                          int threads, AveragingReport& report);
 
 }  // namespace rods

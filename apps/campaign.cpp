@@ -245,8 +245,17 @@ Campaign parseCampaign(const std::string& text, const std::string& src) {
   rejectDuplicates(c.seeds, src + ": campaign.seeds");
   c.parallel_runs = intKey(*ct, "parallel_runs", 1, 1, 256, src, "runs at once, each a separate process");
   c.threads_per_run = intKey(*ct, "threads_per_run", 1, 0, 4096, src, "worker threads of each run; 0: all cores");
-  c.average_seconds = realKey(*ct, "average_seconds", kDefaultAveragingSeconds, 0.0, 1e6, src,
-                              "time averaging of each final state before its stress analysis; 0: none");
+  if (const toml::node* n = ct->get("average_seconds"); n && n->is_string()) {
+    if (n->value<std::string>().value() != "auto")
+      throw ConfigError(src + ": campaign.average_seconds = " + show(*n) +
+                        ": must be \"auto\" or a number of seconds >= 0 (time averaging of each final state "
+                        "before its stress analysis; 0: none)");
+    c.average = "auto";
+  } else if (n) {
+    c.average = tomlReal(realKey(*ct, "average_seconds", 0.0, 0.0, 1e6, src,
+                                 "\"auto\" or seconds of time averaging of each final state before its "
+                                 "stress analysis; 0: none"));
+  }
 
   // Each grid value on its own first, so that the message names the list it came from.
   for (double d : c.aspect_ratios) {
@@ -372,7 +381,7 @@ std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods)
           r.simulate.insert(r.simulate.end(), {"--threads", threads, "--quiet"});
         }
         if (r.state != RunState::Done)
-          r.analyze = {rods, "analyze", run_file, "--average", tomlReal(c.average_seconds), "--threads", threads};
+          r.analyze = {rods, "analyze", run_file, "--average", c.average, "--threads", threads};
         plan.push_back(std::move(r));
       }
   return plan;
@@ -577,8 +586,8 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
     << "Mean ± sample standard deviation over the seeds. sigma_m and h_s come from the Janssen fit of "
        "each run's `/analysis` (h_s in units of the box width W) and are averaged over the fits that "
        "converged. Force balance: the median over rods of |sum of contact forces + m g| / m g in the "
-       "network the stresses were measured on (the final state time-averaged over campaign.average_seconds "
-       "= " << c.average_seconds << " s; 0 for a network at rest).\n\n"
+       "network the stresses were measured on (the final state time-averaged, campaign.average_seconds = "
+    << c.average << "; 0 for a network at rest).\n\n"
     << "| d | Bo | N | seeds | bulk volume fraction | sigma_m | h_s / W | Janssen fits converged | force balance (m g) |\n"
     << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (double d : c.aspect_ratios)

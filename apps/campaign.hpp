@@ -21,7 +21,7 @@ struct Campaign {
   std::vector<std::int64_t> seeds;
   int parallel_runs = 1;    // children at once
   int threads_per_run = 1;  // --threads of each child (0: all cores)
-  double average_seconds = kDefaultAveragingSeconds;  // rods analyze --average of each finished run
+  std::string average = "auto";  // rods analyze --average of each finished run: "auto" or seconds
   std::vector<std::string> scene_sets;  // "section.key=value" (TOML value), applied to every run
 };
 

@@ -70,19 +70,24 @@ int resume(const std::string& path, const std::vector<std::string>& sets, int th
   return report(rods::resumeDeposition(path, sets, o), path);
 }
 
-int analyze(const std::vector<std::string>& paths, double average_seconds, int threads) {
+int analyze(const std::vector<std::string>& paths, const std::string& average, int threads) {
+  const rods::AveragingRequest request = rods::parseAveraging(average, threads);
   for (const std::string& given : paths) {
     const std::string path = std::filesystem::is_directory(given) ? given + "/run.h5" : given;
-    if (average_seconds > 0) {
-      std::printf("%s: averaging the final state over %g s (Hann window)...\n", path.c_str(), average_seconds);
+    if (request.seconds > 0) {
+      std::printf("%s: averaging the final state over %g s (Hann window)%s...\n", path.c_str(), request.seconds,
+                  request.automatic ? ", doubling until the averaged network balances" : "");
       std::fflush(stdout);
     }
-    const rods::AnalyzeSummary s = rods::analyzeRunFile(path, {}, {average_seconds, threads});
+    const rods::AnalyzeSummary s = rods::analyzeRunFile(path, {}, request);
     if (s.averaged)
-      std::printf("  %llu steps; KE/rod %.2e -> %.2e; force balance, median over rods of |sum F + m g|: "
-                  "%.2g m g instantaneous, %.2g m g averaged (90th percentile %.2g m g)\n",
-                  static_cast<unsigned long long>(s.averaging.steps), s.averaging.ke_start, s.averaging.ke_end,
-                  s.averaging.residual_start_median, s.averaging.residual_median, s.averaging.residual_p90);
+      std::printf("  last window %g s (%llu steps; %d window(s), %g s simulated); KE/rod %.2e -> %.2e; force "
+                  "balance, median over rods of |sum F + m g|: %.2g m g instantaneous, %.2g m g averaged (90th "
+                  "percentile %.2g m g); rods moved %.2g w (median) from the final state\n",
+                  s.averaging.seconds, static_cast<unsigned long long>(s.averaging.steps), s.averaging.windows,
+                  s.averaging.total_seconds, s.averaging.ke_start, s.averaging.ke_end,
+                  s.averaging.residual_start_median, s.averaging.residual_median, s.averaging.residual_p90,
+                  s.averaging.displacement_median);
     std::printf("%s: %d rods, d = %g, Bo = %g: bulk area fraction %.4f; Janssen sigma_m = %.4g +- %.2g rho g W, "
                 "h_s/W = %.3g +- %.2g%s; wrote /analysis and %s/*.csv\n",
                 path.c_str(), s.rods, s.aspect_ratio, s.bond_number, s.bulk_fraction, s.janssen.sigma_m,
@@ -156,12 +161,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> analyze_paths;
   CLI::App* ana = app.add_subcommand("analyze", "the paper's measurements of finished runs: /analysis in run.h5 and CSV files");
   ana->add_option("runs", analyze_paths, "run files or run folders")->required();
-  double analyze_average = rods::kDefaultAveragingSeconds;
+  std::string analyze_average = "auto";
   int analyze_threads = 0;
   ana->add_option("--average", analyze_average,
-                  "seconds over which the final state is continued and time-averaged before the stress "
-                  "analysis (needs the final checkpoint; 0: analyse /final as it is)")
-      ->check(CLI::Range(0.0, 1e6))
+                  "continue the final state (its checkpoint) and analyse its time average: auto (windows of "
+                  "0.2 s, doubling up to 1.6 s until the averaged network balances to 0.05 m g per rod), "
+                  "SECONDS (one window), or 0 (analyse /final as it is)")
       ->capture_default_str();
   ana->add_option("--threads", analyze_threads, "worker threads for the averaging (0: all cores)")
       ->check(CLI::Range(0, 4096));

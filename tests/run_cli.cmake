@@ -34,16 +34,16 @@ list(LENGTH rows n)
 if(NOT n EQUAL 3)
   message(FATAL_ERROR "summary.csv should hold a header and 2 runs, has ${n} lines")
 endif()
-# Each run was analysed on its final state time-averaged over the default 0.2 s, and the force
-# balance of that network is reported.
+# Each run was analysed on its final state time-averaged (automatic: the last window of 0.2 s or a
+# doubling of it), and the force balance of that network is reported.
 list(GET rows 0 header)
 if(NOT header MATCHES "average_seconds,force_residual_median$")
   message(FATAL_ERROR "summary.csv header lacks the averaging columns: ${header}")
 endif()
 foreach(i 1 2)
   list(GET rows ${i} row)
-  if(NOT row MATCHES ",0\\.2,[0-9.eE+-]+$")
-    message(FATAL_ERROR "summary.csv row not averaged over 0.2 s with a force balance: ${row}")
+  if(NOT row MATCHES ",(0\\.2|0\\.4|0\\.8|1\\.6),[0-9.eE+-]+$")
+    message(FATAL_ERROR "summary.csv row not time-averaged, or without a force balance: ${row}")
   endif()
 endforeach()
 foreach(fig snapshots density_profiles volume_fraction orientation correlation principal_polar pressure)

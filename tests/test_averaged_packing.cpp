@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "analyze_run.hpp"
 #include "averaged_packing.hpp"
 #include "support.hpp"
 
@@ -51,6 +52,7 @@ TEST_CASE("the average of an undamped bouncing rod's contact forces is its weigh
   }
   CHECK_THAT(p.x[0], WithinAbs(0.0, 1e-12));
   CHECK_THAT(p.aspect_ratio[0], WithinRel(5.0, 1e-12));
+  CHECK(report.displacement_median < 2e-4);  // the centre of a bounce of ~2e-4 w
 }
 
 TEST_CASE("averaging a rod at rest changes nothing", "[averaging]") {
@@ -67,6 +69,36 @@ TEST_CASE("averaging a rod at rest changes nothing", "[averaging]") {
   CHECK(report.residual_start_median < 1e-6);
   CHECK(report.residual_median < 1e-6);
   CHECK_THAT(p.y[0], WithinAbs(y_rest, 1e-9));
+}
+
+TEST_CASE("automatic averaging doubles the window until the network balances", "[averaging]") {
+  World w = bouncingRod(2e-4);
+  AveragingReport report;
+  // 0.01 s is a few bounce periods: not balanced to 1e-3 m g; the doubled windows are.
+  const analysis::Packing p = balancedAveragedPacking(w, 0.01, 1.0, 1e-3, 1, report);
+  INFO("windows " << report.windows << ", last " << report.seconds << " s, residual " << report.residual_median);
+  CHECK(report.windows > 1);
+  CHECK(report.residual_median <= 1e-3);
+  CHECK_THAT(report.total_seconds, WithinRel(0.01 * ((1 << report.windows) - 1), 1e-9));
+  CHECK_THAT(report.seconds, WithinRel(0.01 * (1 << (report.windows - 1)), 1e-9));
+  CHECK(report.residual_start_median > 0.1);  // of the state it started from, not of a later window
+  // A window cap stops the doubling even when the tolerance is not met.
+  World v = bouncingRod(2e-4);
+  balancedAveragedPacking(v, 0.01, 0.04, 0.0, 1, report);
+  CHECK(report.windows == 3);  // 0.01, 0.02, 0.04
+  CHECK_THAT(report.total_seconds, WithinRel(0.07, 1e-9));
+  CHECK(p.contactCount() == 2);
+}
+
+TEST_CASE("the --average value is auto or seconds", "[averaging]") {
+  CHECK(parseAveraging("auto", 2).automatic);
+  CHECK(parseAveraging("auto", 2).threads == 2);
+  CHECK(parseAveraging("0.5", 1).seconds == 0.5);
+  CHECK_FALSE(parseAveraging("0.5", 1).automatic);
+  CHECK(parseAveraging("0", 1).seconds == 0.0);
+  CHECK_THROWS_WITH(parseAveraging("-1", 1), Catch::Contains("allowed are \"auto\""));
+  CHECK_THROWS_WITH(parseAveraging("soon", 1), Catch::Contains("'soon'"));
+  CHECK_THROWS_WITH(parseAveraging("0.5s", 1), Catch::Contains("'0.5s'"));
 }
 
 TEST_CASE("an averaging window shorter than two steps is refused", "[averaging]") {

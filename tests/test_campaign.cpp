@@ -67,8 +67,7 @@ TEST_CASE("a campaign file is read with its grid and scene keys", "[campaign]") 
   CHECK(c.seeds == std::vector<std::int64_t>{1, 2});
   CHECK(c.parallel_runs == 2);
   CHECK(c.threads_per_run == 1);
-  CHECK(c.average_seconds == kDefaultAveragingSeconds);
-  CHECK(parseCampaign(kGood + "", "t").average_seconds == kDefaultAveragingSeconds);
+  CHECK(c.average == "auto");
   // Quoted dotted keys and subtables alike (in key order); floats stay floats.
   CHECK(c.scene_sets == std::vector<std::string>{"feed.drop_height=1.0", "feed.mode=\"drop\"", "particles.count=300"});
 }
@@ -87,7 +86,10 @@ TEST_CASE("bad campaign files are refused naming the key, the value and what is 
   CHECK_THAT(errorOf(edit("threads_per_run = 1", "threads_per_run = -1")), Contains("campaign.threads_per_run = -1"));
   CHECK_THAT(errorOf(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = -0.1")),
              Contains("campaign.average_seconds = -0.1") && Contains("0: none"));
-  CHECK(parseCampaign(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = 0"), "t").average_seconds == 0.0);
+  CHECK_THAT(errorOf(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = \"often\"")),
+             Contains("campaign.average_seconds = 'often'") && Contains("\"auto\""));
+  CHECK(parseCampaign(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = 0"), "t").average == "0.0");
+  CHECK(parseCampaign(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = 0.5"), "t").average == "0.5");
   CHECK_THAT(errorOf(edit("seeds = [1, 2]", "seeds = [1, 1]")), Contains("campaign.seeds") && Contains("twice"));
   CHECK_THAT(errorOf(edit("seeds = [1, 2]", "seeds = [1.5]")), Contains("campaign.seeds") && Contains("1.5"));
   CHECK_THAT(errorOf(edit("aspect_ratios = [2.0, 5]", "aspect_ratios = [0.5]")),
@@ -135,7 +137,7 @@ TEST_CASE("the plan lists every run folder with its commands", "[campaign]") {
                           "model.bond_number=10000.0", "--set", "run.seed=1", "--set", "feed.drop_height=1.0",
                           "--set", "feed.mode=\"drop\"", "--set", "particles.count=300", "--out", r.dir,
                           "--threads", "1", "--quiet"});
-  CHECK(r.analyze == std::vector<std::string>{"/x/rods", "analyze", r.dir + "/run.h5", "--average", "0.2",
+  CHECK(r.analyze == std::vector<std::string>{"/x/rods", "analyze", r.dir + "/run.h5", "--average", "auto",
                                               "--threads", "1"});
   // The command line builds exactly the scene the campaign checked.
   SceneConfig s;
