@@ -91,6 +91,12 @@ Packing packingFromRunFile(const std::string& path) {
   }
   const auto a = f.read<std::uint64_t>("/final/contacts/a"), b = f.read<std::uint64_t>("/final/contacts/b");
   const std::vector<double> point = f.readReal("/final/contacts/point"), force = f.readReal("/final/contacts/force");
+  const std::vector<double> overlap = f.readReal("/final/contacts/overlap");
+  // Cohesive scenes also list pairs detected just beyond d_c (docs/model.md); without force they
+  // are not contacts.
+  const double range = f.attributeReal("/scene", "model.bond_number") > 0
+                           ? f.attributeReal("/scene", "model.cohesion_range")
+                           : 0.0;
   const auto rod = [&](std::uint64_t id) {  // ids not among the rods are walls
     const auto it = index.find(id);
     return it == index.end() ? -1 : it->second;
@@ -98,6 +104,7 @@ Packing packingFromRunFile(const std::string& path) {
   for (std::size_t c = 0; c < a.size(); ++c) {
     const int ia = rod(a[c]), ib = rod(b[c]);
     if (ia < 0 && ib < 0) continue;
+    if (overlap[c] < -range && force[2 * c] == 0.0 && force[2 * c + 1] == 0.0) continue;
     // Contacts store the force on a; keep a a rod (walls carry no stress of their own).
     const double sign = ia < 0 ? -1.0 : 1.0;
     p.a.push_back(ia < 0 ? ib : ia);

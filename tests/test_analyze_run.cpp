@@ -53,4 +53,46 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
     CHECK(std::filesystem::file_size(dir + "/analysis/" + csv + ".csv") > 10);
   analyzeRunFile(r.run_file);  // analysing again replaces /analysis
   CHECK(h5::File(r.run_file, h5::File::ReadOnly).length("/analysis/orientation/theta") == 36);
+
+  // Pairs detected beyond d_c without force are listed in /final but are not contacts.
+  {
+    const h5::File f(r.run_file, h5::File::ReadOnly);
+    const auto overlap = f.readReal("/final/contacts/overlap"), force = f.readReal("/final/contacts/force");
+    const auto a = f.read<std::uint64_t>("/final/contacts/a"), b = f.read<std::uint64_t>("/final/contacts/b");
+    const double d_c = f.attributeReal("/scene", "model.cohesion_range");
+    std::size_t kept = 0, beyond = 0;
+    for (std::size_t k = 0; k < overlap.size(); ++k) {
+      const bool forceless = force[2 * k] == 0.0 && force[2 * k + 1] == 0.0;
+      if (overlap[k] < -d_c && forceless) ++beyond;
+      else if (a[k] >= 3 || b[k] >= 3) ++kept;  // ids 0-2 are the walls: wall-wall never occurs
+    }
+    INFO(beyond << " forceless pairs beyond d_c, " << kept << " contacts");
+    CHECK(static_cast<std::size_t>(p.contactCount()) == kept);
+  }
+
+  // The averaged analysis continues the final checkpoint and balances the settled packing.
+  const AnalyzeSummary avg = analyzeRunFile(r.run_file, {}, parseAveraging("auto", 2));
+  CHECK(avg.averaged);
+  CHECK(avg.averaging.residual_median < kAveragingTolerance);
+  CHECK(avg.averaging.displacement_median < 1e-2);
+  CHECK(avg.rods == 40);
+  CHECK(h5::File(r.run_file, h5::File::ReadOnly).attributeReal("/analysis", "average_seconds") > 0);
+}
+
+TEST_CASE("averaging needs the run's final checkpoint and says so", "[analyze]") {
+  const std::string dir = (std::filesystem::temp_directory_path() / "rods-test-analyze-nockpt").string();
+  std::filesystem::remove_all(dir);
+  SceneConfig c = SceneConfig::fromString(
+      "[particles]\ncount = 5\naspect_ratio = 3\n[feed]\nrate = 1000\nmode = \"fixed\"\ninsert_height = 1.6\n"
+      "[stop]\nmax_relax_time = 0.05\n[output]\npicture = false\n",
+      "short.toml");
+  DepositionOptions o;
+  o.out_dir = dir;
+  o.quiet = true;
+  o.threads = 1;
+  const DepositionResult r = runDeposition(c, o);
+  std::filesystem::remove_all(dir + "/checkpoints");
+  CHECK_THROWS_WITH(analyzeRunFile(r.run_file, {}, parseAveraging("auto", 1)),
+                    Catch::Contains("no checkpoint") && Catch::Contains("--average 0"));
+  CHECK_NOTHROW(analyzeRunFile(r.run_file, {}, parseAveraging("0", 1)));
 }
