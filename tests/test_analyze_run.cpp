@@ -54,7 +54,8 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
   analyzeRunFile(r.run_file);  // analysing again replaces /analysis
   CHECK(h5::File(r.run_file, h5::File::ReadOnly).length("/analysis/orientation/theta") == 36);
 
-  // Pairs detected beyond d_c without force are listed in /final but are not contacts.
+  // Pairs detected beyond d_c without force are listed in /final but are not contacts (a settled
+  // packing rarely has any: this checks that everything else is kept).
   {
     const h5::File f(r.run_file, h5::File::ReadOnly);
     const auto overlap = f.readReal("/final/contacts/overlap"), force = f.readReal("/final/contacts/force");
