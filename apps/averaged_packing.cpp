@@ -77,6 +77,15 @@ Residual forceResidual(const World& w, const std::vector<int>& rod_of_id, const 
   return out;
 }
 
+// Median over rods of the distance between the packing's centres and `start` (same rod order).
+double medianDisplacement(const analysis::Packing& p, const std::vector<Vec2>& start) {
+  std::vector<double> moved(start.size());
+  for (std::size_t r = 0; r < start.size(); ++r) moved[r] = (Vec2(p.x[r], p.y[r]) - start[r]).norm();
+  if (moved.empty()) return 0.0;
+  std::nth_element(moved.begin(), moved.begin() + moved.size() / 2, moved.end());
+  return moved[moved.size() / 2];
+}
+
 }  // namespace
 
 analysis::Packing averagedPacking(World& w, double seconds, int threads, AveragingReport& report) {
@@ -143,10 +152,7 @@ analysis::Packing averagedPacking(World& w, double seconds, int threads, Averagi
     out.x[r] = sx[r] / w_total;
     out.y[r] = sy[r] / w_total;
     out.theta[r] = sth[r] / w_total;
-    const Shape& shape = w.shapes[p.shape[i]];
-    out.aspect_ratio[r] = shape.vertexCount() == 2
-                              ? ((shape.vertices[1] - shape.vertices[0]).norm() + 2 * shape.radius) / (2 * shape.radius)
-                              : 1.0;
+    out.aspect_ratio[r] = w.shapes[p.shape[i]].aspectRatio();
     out.area[r] = analysis::rodArea(out.aspect_ratio[r]);
   }
   for (const ContactSum& c : sums) {
@@ -167,18 +173,12 @@ analysis::Packing averagedPacking(World& w, double seconds, int threads, Averagi
     out.fy.push_back(fy);
   }
   report.contacts = out.contactCount();
-  std::vector<double> moved(n);
-  for (int r = 0; r < n; ++r) moved[r] = (Vec2(out.x[r], out.y[r]) - start[r]).norm();
-  if (n > 0) {
-    std::nth_element(moved.begin(), moved.begin() + n / 2, moved.end());
-    report.displacement_median = moved[n / 2];
-  }
+  report.displacement_median = medianDisplacement(out, start);
   const Residual averaged = forceResidual(w, rod_of_id, mass, sums, [w_total](const ContactSum& c) {
     return Vec2(c.fx / w_total, c.fy / w_total);
   });
   report.residual_median = averaged.median;
   report.residual_p90 = averaged.p90;
-  stepper.syncWorld();
   return out;
 }
 
@@ -201,12 +201,7 @@ analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double
       report.total_seconds = total;
       report.residual_start_median = start_residual;  // of the state the averaging started from
       report.ke_start = start_ke;
-      std::vector<double> moved(start.size());  // from the state the first window started from
-      for (std::size_t r = 0; r < start.size(); ++r) moved[r] = (Vec2(p.x[r], p.y[r]) - start[r]).norm();
-      if (!moved.empty()) {
-        std::nth_element(moved.begin(), moved.begin() + moved.size() / 2, moved.end());
-        report.displacement_median = moved[moved.size() / 2];
-      }
+      report.displacement_median = medianDisplacement(p, start);  // from the first window's start
       return p;
     }
   }

@@ -16,6 +16,10 @@ struct Shape {
     return n <= 1 ? 0 : (n == 2 ? 1 : n);
   }
   int vertexCount() const { return static_cast<int>(vertices.size()); }
+  // Length over width of a rod (core length + 2r over 2r); 1 for any other shape.
+  double aspectRatio() const {
+    return vertexCount() == 2 ? ((vertices[1] - vertices[0]).norm() + 2 * radius) / (2 * radius) : 1.0;
+  }
   // Largest distance of the swept shape from the body origin.
   double boundingRadius() const;
 };

@@ -123,9 +123,7 @@ void RunFile::writeParticles(const World& w, const std::string& g) {
     vel[2 * k + 1] = p.y[1][i] / dt;
     theta[k] = p.th[0][i];
     omega[k] = p.th[1][i] / dt;
-    const Shape& s = w.shapes[p.shape[i]];
-    // Aspect ratio = length / width of the swept rod.
-    aspect[k] = s.vertexCount() == 2 ? ((s.vertices[1] - s.vertices[0]).norm() + 2 * s.radius) / (2 * s.radius) : 1.0;
+    aspect[k] = w.shapes[p.shape[i]].aspectRatio();
     ids[k] = p.id[i];
   }
   file_.createGroup(g);
