@@ -37,7 +37,8 @@ void setSceneUnits(const h5::File& f, Packing& p) {
 }  // namespace
 
 AveragingRequest parseAveraging(const std::string& text, int threads) {
-  if (text == "auto") return {kDefaultAveragingSeconds, threads, true};
+  if (text == "auto") return {kDefaultAveragingSeconds, threads, true, false};
+  if (text == "stored") return {0, threads, false, true};
   std::size_t used = 0;
   double seconds = NAN;
   try {
@@ -46,8 +47,9 @@ AveragingRequest parseAveraging(const std::string& text, int threads) {
   }
   if (used != text.size() || !(seconds >= 0) || !std::isfinite(seconds))
     throw ConfigError("averaging '" + text + "': allowed are \"auto\" (windows of 0.2 s, doubling until "
-                      "the averaged network balances) or seconds >= 0 (0: no averaging)");
-  return {seconds, threads, false};
+                      "the averaged network balances), \"stored\" (the averaged packing of an earlier "
+                      "analysis) or seconds >= 0 (0: no averaging)");
+  return {seconds, threads, false, false};
 }
 
 std::string finalCheckpointOf(const std::string& path) {
@@ -139,13 +141,90 @@ std::vector<double> reals(const std::vector<T>& v) {
   return std::vector<double>(v.begin(), v.end());
 }
 
+// The averaged packing is kept in /analysis/packing, tied to /final by its state hash, so that a
+// later `--average stored` measures it again without simulating.
+void writeStoredPacking(h5::File& f, const Packing& p, const AveragingReport& r, const std::string& final_hash) {
+  const std::string g = "/analysis/packing";
+  f.createGroup(g);
+  f.setAttribute(g, "state_hash", final_hash);
+  const auto attr = [&](const char* name, double v) { f.setAttribute(g, name, v); };
+  attr("seconds", r.seconds);
+  attr("total_seconds", r.total_seconds);
+  attr("ke_start", r.ke_start);
+  attr("ke_end", r.ke_end);
+  attr("residual_median", r.residual_median);
+  attr("residual_p90", r.residual_p90);
+  attr("residual_start_median", r.residual_start_median);
+  attr("displacement_median", r.displacement_median);
+  f.setAttribute(g, "steps", static_cast<std::int64_t>(r.steps));
+  f.setAttribute(g, "windows", static_cast<std::int64_t>(r.windows));
+  f.write(g + "/x", p.x);
+  f.write(g + "/y", p.y);
+  f.write(g + "/theta", p.theta);
+  f.write(g + "/aspect_ratio", p.aspect_ratio);
+  f.write(g + "/contact_a", std::vector<std::int32_t>(p.a.begin(), p.a.end()));
+  f.write(g + "/contact_b", std::vector<std::int32_t>(p.b.begin(), p.b.end()));
+  std::vector<double> point, force;
+  for (int c = 0; c < p.contactCount(); ++c) {
+    point.insert(point.end(), {p.px[c], p.py[c]});
+    force.insert(force.end(), {p.fx[c], p.fy[c]});
+  }
+  f.write(g + "/contact_point", point, 2);
+  f.write(g + "/contact_force", force, 2);
+}
+
+Packing readStoredPacking(const h5::File& f, const std::string& path, AveragingReport& r) {
+  const std::string g = "/analysis/packing";
+  if (!f.exists(g))
+    throw std::runtime_error("run file '" + path + "' has no stored averaged packing (/analysis/packing); "
+                             "analyse it with --average auto first");
+  if (f.attributeText(g, "state_hash") != f.attributeText("/final", "state_hash"))
+    throw std::runtime_error("the averaged packing stored in '" + path + "' belongs to another final state "
+                             "(the run was continued); analyse it with --average auto");
+  r.seconds = f.attributeReal(g, "seconds");
+  r.total_seconds = f.attributeReal(g, "total_seconds");
+  r.ke_start = f.attributeReal(g, "ke_start");
+  r.ke_end = f.attributeReal(g, "ke_end");
+  r.residual_median = f.attributeReal(g, "residual_median");
+  r.residual_p90 = f.attributeReal(g, "residual_p90");
+  r.residual_start_median = f.attributeReal(g, "residual_start_median");
+  r.displacement_median = f.attributeReal(g, "displacement_median");
+  r.steps = static_cast<std::uint64_t>(f.attributeInt(g, "steps"));
+  r.windows = static_cast<int>(f.attributeInt(g, "windows"));
+  Packing p;
+  setSceneUnits(f, p);
+  p.x = f.readReal(g + "/x");
+  p.y = f.readReal(g + "/y");
+  p.theta = f.readReal(g + "/theta");
+  p.aspect_ratio = f.readReal(g + "/aspect_ratio");
+  for (double d : p.aspect_ratio) p.area.push_back(analysis::rodArea(d));
+  const auto a = f.read<std::int32_t>(g + "/contact_a"), b = f.read<std::int32_t>(g + "/contact_b");
+  p.a.assign(a.begin(), a.end());
+  p.b.assign(b.begin(), b.end());
+  const std::vector<double> point = f.readReal(g + "/contact_point"), force = f.readReal(g + "/contact_force");
+  for (std::size_t c = 0; c < a.size(); ++c) {
+    p.px.push_back(point[2 * c]);
+    p.py.push_back(point[2 * c + 1]);
+    p.fx.push_back(force[2 * c]);
+    p.fy.push_back(force[2 * c + 1]);
+  }
+  r.contacts = p.contactCount();
+  analysis::validate(p);
+  return p;
+}
+
 }  // namespace
 
 AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisOptions& options,
                               const AveragingRequest& averaging) {
   AveragingReport report;
   Packing p;
-  if (averaging.seconds > 0) {
+  const bool averaged = averaging.stored || averaging.seconds > 0;
+  if (averaging.stored) {
+    const h5::File f(path, h5::File::ReadOnly);
+    requireFinal(f, path);
+    p = readStoredPacking(f, path, report);
+  } else if (averaging.seconds > 0) {
     Checkpoint c = readCheckpoint(finalCheckpointOf(path));
     p = averaging.automatic ? balancedAveragedPacking(c.world, averaging.seconds, kMaxAveragingWindow,
                                                       kAveragingTolerance, averaging.threads, report)
@@ -196,8 +275,8 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   attr("bulk_y1", r.bulk.y1);
   attr("stress_unit", analysis::stressUnit(p));
   // 0: the instantaneous /final state; otherwise the Hann-weighted window that was averaged.
-  attr("average_seconds", averaging.seconds > 0 ? report.seconds : 0.0);
-  if (averaging.seconds > 0) {
+  attr("average_seconds", averaged ? report.seconds : 0.0);
+  if (averaged) {
     f.setAttribute("/analysis", "average_steps", static_cast<std::int64_t>(report.steps));
     f.setAttribute("/analysis", "average_windows", static_cast<std::int64_t>(report.windows));
     attr("average_total_seconds", report.total_seconds);
@@ -214,6 +293,12 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   attr("janssen_h_s_error", r.janssen.h_s_error);
   f.setAttribute("/analysis", "janssen_converged", static_cast<std::int64_t>(r.janssen.converged));
   f.setAttribute("/analysis", "janssen_points", static_cast<std::int64_t>(r.janssen.points));
+  attr("janssen_load_sigma_m", r.janssen_load.sigma_m);
+  attr("janssen_load_sigma_m_error", r.janssen_load.sigma_m_error);
+  attr("janssen_load_h_s", r.janssen_load.h_s);
+  attr("janssen_load_h_s_error", r.janssen_load.h_s_error);
+  f.setAttribute("/analysis", "janssen_load_converged", static_cast<std::int64_t>(r.janssen_load.converged));
+  f.setAttribute("/analysis", "janssen_load_points", static_cast<std::int64_t>(r.janssen_load.points));
   f.write("/analysis/density/height", r.density.y_centre);
   f.write("/analysis/density/fraction", r.density.fraction);
   f.write("/analysis/orientation/theta", r.orientation.centre);
@@ -227,6 +312,15 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   f.write("/analysis/pressure/pressure", r.pressure.pressure);
   f.write("/analysis/pressure/rods", reals(r.pressure.rods));
   f.write("/analysis/pressure/field", field_at_profile);
+  f.write("/analysis/load/depth", r.load.depth);
+  f.write("/analysis/load/vertical_stress", r.load.vertical_stress);
+  f.write("/analysis/load/weight", r.load.weight);
+  f.write("/analysis/load/wall_support", r.load.wall_support);
+  f.write("/analysis/load/rods_above", reals(r.load.rods_above));
+  f.write("/analysis/wall/depth", r.load.band_depth);
+  f.write("/analysis/wall/normal_stress", r.load.wall_normal_stress);
+  f.write("/analysis/wall/shear_stress", r.load.wall_shear_stress);
+  if (averaged) writeStoredPacking(f, p, report, f.attributeText("/final", "state_hash"));
   std::vector<double> sigma, major, minor, phi;
   for (std::size_t i = 0; i < r.particle_stress.sigma.size(); ++i) {
     const analysis::Tensor2& t = r.particle_stress.sigma[i];
@@ -247,7 +341,8 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   s.rods = p.rodCount();
   s.bulk_fraction = r.bulk_fraction;
   s.janssen = r.janssen;
-  s.averaged = averaging.seconds > 0;
+  s.janssen_load = r.janssen_load;
+  s.averaged = averaged;
   s.averaging = report;
   s.csv_dir = (std::filesystem::path(path).parent_path() / "analysis").string();
   std::filesystem::create_directories(s.csv_dir);
@@ -257,11 +352,18 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   writeCsv(s.csv_dir + "/principal.csv", {"phi", "P"}, {r.principal_direction.centre, r.principal_direction.density});
   writeCsv(s.csv_dir + "/pressure.csv", {"depth_over_W", "pressure_rve", "rods", "pressure_field"},
            {r.pressure.depth, r.pressure.pressure, reals(r.pressure.rods), field_at_profile});
+  writeCsv(s.csv_dir + "/load.csv", {"depth_over_W", "vertical_stress", "weight", "wall_support", "rods_above"},
+           {r.load.depth, r.load.vertical_stress, r.load.weight, r.load.wall_support, reals(r.load.rods_above)});
+  writeCsv(s.csv_dir + "/wall.csv", {"depth_over_W", "wall_normal_stress", "wall_shear_stress"},
+           {r.load.band_depth, r.load.wall_normal_stress, r.load.wall_shear_stress});
   writeCsv(s.csv_dir + "/summary.csv",
            {"aspect_ratio", "bond_number", "rods", "bulk_fraction", "sigma_m", "sigma_m_error", "h_s_over_W",
-            "h_s_error", "janssen_converged", "average_seconds", "force_residual_median"},
+            "h_s_error", "janssen_converged", "load_sigma_m", "load_sigma_m_error", "load_h_s_over_W",
+            "load_h_s_error", "load_janssen_converged", "average_seconds", "force_residual_median"},
            {{s.aspect_ratio}, {s.bond_number}, {double(s.rods)}, {s.bulk_fraction}, {r.janssen.sigma_m},
             {r.janssen.sigma_m_error}, {r.janssen.h_s}, {r.janssen.h_s_error}, {double(r.janssen.converged)},
+            {r.janssen_load.sigma_m}, {r.janssen_load.sigma_m_error}, {r.janssen_load.h_s},
+            {r.janssen_load.h_s_error}, {double(r.janssen_load.converged)},
             {s.averaged ? report.seconds : 0.0}, {s.averaged ? report.residual_median : NAN}});
   return s;
 }

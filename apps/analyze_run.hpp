@@ -19,9 +19,12 @@ struct AveragingRequest {
   double seconds = 0;
   int threads = 0;  // 0: all cores
   bool automatic = false;
+  // Reuse the averaged packing an earlier analysis stored in /analysis/packing (same final
+  // state), so that new measurements need no new simulation.
+  bool stored = false;
 };
 
-// Parses the --average / campaign value: "auto" or seconds >= 0; throws ConfigError.
+// Parses the --average / campaign value: "auto", "stored" or seconds >= 0; throws ConfigError.
 AveragingRequest parseAveraging(const std::string& text, int threads);
 
 struct AnalyzeSummary {
@@ -29,6 +32,7 @@ struct AnalyzeSummary {
   int rods = 0;
   double bulk_fraction = 0;
   analysis::JanssenFit janssen;  // h_s in units of W
+  analysis::JanssenFit janssen_load;  // the fit of the vertical load profile (load_profile.hpp)
   std::string csv_dir;
   bool averaged = false;
   AveragingReport averaging;  // when averaged

@@ -515,6 +515,9 @@ struct RunResult {
   double bulk = NAN, sigma_m = NAN, sigma_m_err = NAN, h_s = NAN, h_s_err = NAN, wall = NAN;
   double average_seconds = 0, residual = NAN;  // time averaging and its force balance (m g)
   bool converged = false;
+  // The Janssen fit of the vertical load across lines (absent before rods 0.5.0).
+  double load_sigma_m = NAN, load_h_s = NAN, load_h_s_err = NAN;
+  bool load_converged = false;
 };
 
 RunResult readResult(const PlannedRun& r) {
@@ -535,6 +538,12 @@ RunResult readResult(const PlannedRun& r) {
   x.h_s_err = a("janssen_h_s_error");
   x.converged = f.attributeInt("/analysis", "janssen_converged") != 0;
   try { x.wall = f.attributeReal("/final", "wall_seconds"); } catch (const std::exception&) {}
+  try {  // absent in analyses written before rods 0.5.0
+    x.load_sigma_m = a("janssen_load_sigma_m");
+    x.load_h_s = a("janssen_load_h_s");
+    x.load_h_s_err = a("janssen_load_h_s_error");
+    x.load_converged = f.attributeInt("/analysis", "janssen_load_converged") != 0;
+  } catch (const std::exception&) {}
   try {  // absent in analyses written before rods 0.4.0
     x.average_seconds = a("average_seconds");
     if (x.average_seconds > 0) x.residual = a("force_residual_median");
@@ -564,12 +573,14 @@ std::string meanSd(const std::vector<double>& v) {
 void writeCsv(const std::string& path, const std::vector<RunResult>& rows) {
   std::ofstream o(path);
   o << "run,aspect_ratio,bond_number,seed,rods,bulk_fraction,janssen_sigma_m,janssen_sigma_m_error,"
-       "janssen_h_s,janssen_h_s_error,janssen_converged,wall_seconds,average_seconds,force_residual_median\n";
+       "janssen_h_s,janssen_h_s_error,janssen_converged,load_sigma_m,load_h_s,load_h_s_error,load_converged,"
+       "wall_seconds,average_seconds,force_residual_median\n";
   for (const RunResult& r : rows)
     o << r.name << ',' << num(r.d, "%.10g") << ',' << num(r.bo, "%.10g") << ',' << r.seed << ',' << r.rods << ','
       << num(r.bulk, "%.8g") << ',' << num(r.sigma_m, "%.8g") << ',' << num(r.sigma_m_err, "%.8g") << ','
       << num(r.h_s, "%.8g") << ',' << num(r.h_s_err, "%.8g") << ',' << (r.converged ? 1 : 0) << ','
-      << num(r.wall, "%.1f") << ',' << num(r.average_seconds, "%.6g") << ',' << num(r.residual, "%.4g") << '\n';
+      << num(r.load_sigma_m, "%.8g") << ',' << num(r.load_h_s, "%.8g") << ',' << num(r.load_h_s_err, "%.8g") << ','
+      << (r.load_converged ? 1 : 0) << ',' << num(r.wall, "%.1f") << ',' << num(r.average_seconds, "%.6g") << ',' << num(r.residual, "%.4g") << '\n';
   if (!o) throw std::runtime_error("cannot write " + path);
 }
 
@@ -585,16 +596,19 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
     << clockTime(run_wall) << " (" << c.parallel_runs << " at once, " << c.threads_per_run << " thread(s) each).\n\n"
     << "Mean ± sample standard deviation over the seeds. sigma_m and h_s come from the Janssen fit of "
        "each run's `/analysis` (h_s in units of the box width W) and are averaged over the fits that "
-       "converged. Force balance: the median over rods of |sum of contact forces + m g| / m g in the "
+       "converged; sigma_m is the RVE pressure's (trace / 2). The load columns fit the vertical load "
+       "carried across horizontal lines (sigma_yy, docs/analysis.md), which self-stresses cannot "
+       "distort. Force balance: the median over rods of |sum of contact forces + m g| / m g in the "
        "network the stresses were measured on (the final state time-averaged, campaign.average_seconds = "
     << c.average << "; 0 for a network at rest).\n\n"
-    << "| d | Bo | N | seeds | bulk volume fraction | sigma_m | h_s / W | Janssen fits converged | force balance (m g) |\n"
-    << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    << "| d | Bo | N | seeds | bulk volume fraction | sigma_m | h_s / W | Janssen fits converged | load sigma_m | "
+       "load h_s / W | load fits converged | force balance (m g) |\n"
+    << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (double d : c.aspect_ratios)
     for (double bo : c.bond_numbers) {
-      std::vector<double> bulk, sigma, hs, residual;
+      std::vector<double> bulk, sigma, hs, residual, load_sigma, load_hs;
       std::set<std::int64_t> ns;
-      int n = 0, conv = 0;
+      int n = 0, conv = 0, load_conv = 0;
       for (const RunResult& r : rows) {
         if (r.grid_d != d || r.grid_bo != bo) continue;
         ++n;
@@ -606,12 +620,18 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
           sigma.push_back(r.sigma_m);
           hs.push_back(r.h_s);
         }
+        if (r.load_converged) {
+          ++load_conv;
+          load_sigma.push_back(r.load_sigma_m);
+          load_hs.push_back(r.load_h_s);
+        }
       }
       if (n == 0) continue;
       std::string nstr;
       for (std::int64_t x : ns) nstr += (nstr.empty() ? "" : ", ") + std::to_string(x);
       o << "| " << compact(d) << " | " << compact(bo) << " | " << nstr << " | " << n << " | " << meanSd(bulk)
-        << " | " << meanSd(sigma) << " | " << meanSd(hs) << " | " << conv << "/" << n << " | " << meanSd(residual)
+        << " | " << meanSd(sigma) << " | " << meanSd(hs) << " | " << conv << "/" << n << " | " << meanSd(load_sigma)
+        << " | " << meanSd(load_hs) << " | " << load_conv << "/" << n << " | " << meanSd(residual)
         << " |\n";
     }
   if (!o) throw std::runtime_error("cannot write " + path);

@@ -88,11 +88,14 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
                   s.averaging.total_seconds, s.averaging.ke_start, s.averaging.ke_end,
                   s.averaging.residual_start_median, s.averaging.residual_median, s.averaging.residual_p90,
                   s.averaging.displacement_median);
-    std::printf("%s: %d rods, d = %g, Bo = %g: bulk area fraction %.4f; Janssen sigma_m = %.4g +- %.2g rho g W, "
-                "h_s/W = %.3g +- %.2g%s; wrote /analysis and %s/*.csv\n",
+    std::printf("%s: %d rods, d = %g, Bo = %g: bulk area fraction %.4f; Janssen fit of the RVE pressure: "
+                "sigma_m = %.4g +- %.2g rho g W, h_s/W = %.3g +- %.2g%s; of the vertical load: sigma_m = %.4g +- "
+                "%.2g rho g W, h_s/W = %.3g +- %.2g%s; wrote /analysis and %s/*.csv\n",
                 path.c_str(), s.rods, s.aspect_ratio, s.bond_number, s.bulk_fraction, s.janssen.sigma_m,
                 s.janssen.sigma_m_error, s.janssen.h_s, s.janssen.h_s_error,
-                s.janssen.converged ? "" : " (fit did not converge)", s.csv_dir.c_str());
+                s.janssen.converged ? "" : " (fit did not converge)", s.janssen_load.sigma_m,
+                s.janssen_load.sigma_m_error, s.janssen_load.h_s, s.janssen_load.h_s_error,
+                s.janssen_load.converged ? "" : " (fit did not converge)", s.csv_dir.c_str());
   }
   return 0;
 }
@@ -166,7 +169,8 @@ int main(int argc, char** argv) {
   ana->add_option("--average", analyze_average,
                   "continue the final state (its checkpoint) and analyse its time average: auto (windows of "
                   "0.2 s, doubling up to 1.6 s until the averaged network balances to 0.05 m g per rod), "
-                  "SECONDS (one window), or 0 (analyse /final as it is)")
+                  "SECONDS (one window), stored (the averaged packing an earlier analysis kept in "
+                  "/analysis/packing: new measurements without simulating), or 0 (analyse /final as it is)")
       ->capture_default_str();
   ana->add_option("--threads", analyze_threads, "worker threads for the averaging (0: all cores)")
       ->check(CLI::Range(0, 4096));

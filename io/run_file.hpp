@@ -18,7 +18,7 @@
 
 namespace rods {
 
-inline constexpr const char* kRodsVersion = "0.4.0";
+inline constexpr const char* kRodsVersion = "0.5.0";
 
 struct SeriesRow {
   double time, inserted, kinetic_energy, contacts, max_overlap, steps_per_second;

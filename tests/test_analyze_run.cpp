@@ -72,12 +72,54 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
   }
 
   // The averaged analysis continues the final checkpoint and balances the settled packing.
-  const AnalyzeSummary avg = analyzeRunFile(r.run_file, {}, parseAveraging("auto", 2));
+  analysis::AnalysisOptions fine;  // the pile is a few rod widths high: load lines every 0.75 w
+  fine.load_line_spacing_in_d = 0.25;
+  const AnalyzeSummary avg = analyzeRunFile(r.run_file, fine, parseAveraging("auto", 2));
   CHECK(avg.averaged);
   CHECK(avg.averaging.residual_median < kAveragingTolerance);
   CHECK(avg.averaging.displacement_median < 1e-2);
   CHECK(avg.rods == 40);
   CHECK(h5::File(r.run_file, h5::File::ReadOnly).attributeReal("/analysis", "average_seconds") > 0);
+
+  // The load across each line plus the walls' support above it is the weight above it: static
+  // equilibrium of the rods above, up to the averaged network's imbalance (median < 0.05 m g
+  // per rod; seen: 7e-4 m g at most). Measuring the force on the lower rod instead would miss
+  // by twice the load, tens of rod weights.
+  std::vector<double> vertical, support, weight_above, depth_before, load_before;
+  double rod_weight = 0, bulk_before = 0;
+  {
+    const h5::File f(r.run_file, h5::File::ReadOnly);
+    vertical = f.readReal("/analysis/load/vertical_stress");
+    support = f.readReal("/analysis/load/wall_support");
+    weight_above = f.readReal("/analysis/load/weight");
+    load_before = f.readReal("/analysis/load/vertical_stress");
+    bulk_before = f.attributeReal("/analysis", "bulk_fraction");
+    rod_weight = analysis::rodArea(3) / (f.attributeReal("/analysis", "box_width") * f.attributeReal("/analysis", "box_width"));
+    CHECK(f.length("/analysis/packing/x") == 40);
+    CHECK(f.length("/analysis/wall/normal_stress") == vertical.size() + 1);
+  }
+  REQUIRE(vertical.size() >= 3);
+  CHECK(weight_above.back() > 10 * rod_weight);  // the lines reach well into the pile
+  for (std::size_t k = 0; k < vertical.size(); ++k) {
+    INFO("line " << k << ": load " << vertical[k] << " + wall support " << support[k] << " against weight "
+                 << weight_above[k] << " (one rod " << rod_weight << ")");
+    CHECK(std::abs(vertical[k] + support[k] - weight_above[k]) < 0.1 * rod_weight);
+  }
+
+  // --average stored measures the stored averaged packing again without simulating: with the
+  // checkpoints gone it still works and gives the same numbers.
+  std::filesystem::remove_all(dir + "/checkpoints");
+  const AnalyzeSummary again = analyzeRunFile(r.run_file, fine, parseAveraging("stored", 2));
+  CHECK(again.averaged);
+  CHECK(again.bulk_fraction == avg.bulk_fraction);
+  CHECK(again.averaging.residual_median == avg.averaging.residual_median);
+  CHECK(again.averaging.seconds == avg.averaging.seconds);
+  {
+    const h5::File f(r.run_file, h5::File::ReadOnly);
+    CHECK(f.attributeReal("/analysis", "bulk_fraction") == bulk_before);
+    CHECK(f.readReal("/analysis/load/vertical_stress") == load_before);
+    CHECK(f.attributeReal("/analysis", "average_seconds") == avg.averaging.seconds);
+  }
 }
 
 TEST_CASE("averaging needs the run's final checkpoint and says so", "[analyze]") {
@@ -96,4 +138,7 @@ TEST_CASE("averaging needs the run's final checkpoint and says so", "[analyze]")
   CHECK_THROWS_WITH(analyzeRunFile(r.run_file, {}, parseAveraging("auto", 1)),
                     Catch::Contains("no checkpoint") && Catch::Contains("--average 0"));
   CHECK_NOTHROW(analyzeRunFile(r.run_file, {}, parseAveraging("0", 1)));
+  // Nothing was averaged, so nothing is stored to reuse.
+  CHECK_THROWS_WITH(analyzeRunFile(r.run_file, {}, parseAveraging("stored", 1)),
+                    Catch::Contains("no stored averaged packing") && Catch::Contains("--average auto"));
 }

@@ -96,6 +96,8 @@ TEST_CASE("the --average value is auto or seconds", "[averaging]") {
   CHECK(parseAveraging("0.5", 1).seconds == 0.5);
   CHECK_FALSE(parseAveraging("0.5", 1).automatic);
   CHECK(parseAveraging("0", 1).seconds == 0.0);
+  CHECK(parseAveraging("stored", 1).stored);
+  CHECK(parseAveraging("stored", 1).seconds == 0.0);
   CHECK_THROWS_WITH(parseAveraging("-1", 1), Catch::Contains("allowed are \"auto\""));
   CHECK_THROWS_WITH(parseAveraging("soon", 1), Catch::Contains("'soon'"));
   CHECK_THROWS_WITH(parseAveraging("0.5s", 1), Catch::Contains("'0.5s'"));

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Write all seven figures into OUT_DIR:
+"""Write all eight figures into OUT_DIR:
   snapshots.png density_profiles.png volume_fraction.png orientation.png correlation.png
-  principal_polar.png pressure.png
+  principal_polar.png pressure.png load.png
 Each is drawn even if another fails; the exit code is 1 if any failed (errors are listed)."""
 import os
 import sys
@@ -11,6 +11,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
 import fig_correlation  # noqa: E402
 import fig_density_profiles  # noqa: E402
+import fig_load  # noqa: E402
 import fig_orientation  # noqa: E402
 import fig_pressure  # noqa: E402
 import fig_principal_polar  # noqa: E402
@@ -25,6 +26,7 @@ FIGURES = [  # (file name, module, needs /analysis)
     ("correlation.png", fig_correlation, True),
     ("principal_polar.png", fig_principal_polar, True),
     ("pressure.png", fig_pressure, True),
+    ("load.png", fig_load, True),
 ]
 
 

@@ -22,6 +22,8 @@ AnalysisResult analyzePacking(const Packing& p, const AnalysisOptions& o) {
   r.rve = rveStress(p, r.particle_stress, o.rve_size_in_d * d);
   r.pressure = pressureProfile(r.rve, p.box_width);
   r.janssen = fitJanssen(r.pressure.depth, r.pressure.pressure);
+  r.load = loadProfile(p, o.load_line_spacing_in_d * d);
+  r.janssen_load = fitJanssen(r.load.depth, r.load.vertical_stress);
   if (o.coarse_grained) {
     const double s = o.kernel_width_in_d * d, rve = o.rve_size_in_d * d;
     // A spacing that divides the RVE size, so each RVE averages a whole block of nodes.

@@ -4,6 +4,7 @@
 #include "coarse_grained_stress.hpp"
 #include "density_profile.hpp"
 #include "janssen_fit.hpp"
+#include "load_profile.hpp"
 #include "orientation.hpp"
 #include "orientation_correlation.hpp"
 #include "particle_stress.hpp"
@@ -24,6 +25,7 @@ struct AnalysisOptions {
   double kernel_width_in_d = 1.0;           // Gaussian s
   double field_spacing_in_kernel = 1.0;     // node spacing / s, rounded to divide the RVE size
   double kernel_cutoff = 5.0;               // in s
+  double load_line_spacing_in_d = 1.0;      // the load profile's lines
 };
 
 struct AnalysisResult {
@@ -39,6 +41,8 @@ struct AnalysisResult {
   RveGrid rve;
   PressureProfile pressure;
   JanssenFit janssen;
+  LoadProfile load;                 // vertical load across lines, and the walls' stresses
+  JanssenFit janssen_load;          // of load.vertical_stress against load.depth
   StressField field;                // empty when coarse_grained is false
   RveComparison field_vs_rve;
 };

@@ -12,9 +12,9 @@ import tempfile
 PYTHON = "/usr/bin/python3"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 SCRIPTS = ["fig_snapshots", "fig_density_profiles", "fig_volume_fraction", "fig_orientation",
-           "fig_correlation", "fig_principal_polar", "fig_pressure"]
+           "fig_correlation", "fig_principal_polar", "fig_pressure", "fig_load"]
 ALL_PNGS = ["snapshots.png", "density_profiles.png", "volume_fraction.png", "orientation.png",
-            "correlation.png", "principal_polar.png", "pressure.png"]
+            "correlation.png", "principal_polar.png", "pressure.png", "load.png"]
 
 failures = []
 

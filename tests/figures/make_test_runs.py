@@ -115,6 +115,23 @@ def write_run(path, d, bo, seed, rods=40, analysis=True, converged=True):
         a["pressure/pressure"] = p
         a["pressure/rods"] = rng.integers(5, 30, size=len(depth)).astype(float)
         a["pressure/field"] = p * 0.97
+        lines = np.linspace(0.05, 2.0, 20)
+        weight = 0.6 * lines
+        load = sm * (1 - np.exp(-lines / hs)) if converged else 0.2 * lines
+        a["load/depth"] = lines
+        a["load/vertical_stress"] = load
+        a["load/weight"] = weight
+        a["load/wall_support"] = weight - load
+        a["load/rods_above"] = np.round(lines * rods / 2.0)
+        bands = np.concatenate([lines - 0.025, [2.0125]])
+        a["wall/depth"] = bands
+        a["wall/normal_stress"] = np.abs(rng.normal(0.3, 0.1, size=len(bands)))
+        a["wall/shear_stress"] = rng.normal(0.0, 0.1, size=len(bands))
+        a.attrs["janssen_load_converged"] = np.int64(converged)
+        a.attrs["janssen_load_points"] = np.int64(len(lines))
+        for k, v in dict(janssen_load_sigma_m=sm, janssen_load_sigma_m_error=0.1, janssen_load_h_s=hs,
+                         janssen_load_h_s_error=0.2).items():
+            a.attrs[k] = float(v) if converged else np.nan
 
         sig = rng.normal(size=(rods, 4))
         sig[:, 2] = sig[:, 1]

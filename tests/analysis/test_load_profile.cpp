@@ -1,0 +1,82 @@
+#include <catch2/catch.hpp>
+
+#include "load_profile.hpp"
+#include "packings.hpp"
+#include "particle_stress.hpp"
+
+using namespace rods;
+using namespace rods::analysis;
+using test::addContact;
+using test::addRod;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+TEST_CASE("the load across a line of a stacked column is the weight above it", "[analysis][load]") {
+  const double d = 5, rho = 2, g = 3, W = d;  // unit rho g W; the column fills the width
+  const int n = 40;
+  const Packing p = test::stackedColumn(n, d, rho, g);
+  for (double spacing : {1.0, 2.5, 3.7}) {
+    const LoadProfile l = loadProfile(p, spacing);
+    CHECK(l.y_top == Approx(n));
+    REQUIRE(l.depth.size() == static_cast<std::size_t>(std::ceil(n / spacing) - 1));
+    for (std::size_t k = 0; k < l.depth.size(); ++k) {
+      const double y = n - (k + 1) * spacing;
+      // Rods whose centre (j + 1/2) lies strictly above y (a centre on the line is below it):
+      // the column carries exactly their weight.
+      const int above = n - 1 - static_cast<int>(std::floor(y - 0.5));
+      INFO("spacing " << spacing << " line " << k << " at y = " << y);
+      CHECK(l.rods_above[k] == above);
+      CHECK_THAT(l.depth[k], WithinRel((k + 1) * spacing / W, 1e-12));
+      CHECK_THAT(l.vertical_stress[k], WithinRel(above * rodArea(d) / (W * W), 1e-12));
+      CHECK_THAT(l.weight[k], WithinRel(l.vertical_stress[k], 1e-12));
+      CHECK(l.wall_support[k] == 0.0);  // only the bottom rod touches the floor
+    }
+    for (double s : l.wall_normal_stress) CHECK(s == 0.0);
+  }
+}
+
+TEST_CASE("self-equilibrated forces carry no load; the RVE stress sees them", "[analysis][load]") {
+  // A cohesive pair pulling with 1e4 times the weight and Hertz pushing back at a contact half a
+  // rod higher: the net force on the upper rod is unchanged, but the branch lengths differ.
+  const double d = 5, W = d;
+  Packing p = test::stackedColumn(20, d, 1, 1);
+  const Packing plain = p;
+  const double big = 1e4 * rodArea(d);
+  addContact(p, 10, 9, Vec2(0.5 * W, 10.0), Vec2(0, -big));
+  addContact(p, 10, 9, Vec2(0.5 * W, 10.5), Vec2(0, big));
+  const LoadProfile with = loadProfile(p, 1.0), without = loadProfile(plain, 1.0);
+  REQUIRE(with.vertical_stress.size() == without.vertical_stress.size());
+  for (std::size_t k = 0; k < with.vertical_stress.size(); ++k)
+    CHECK_THAT(with.vertical_stress[k], WithinAbs(without.vertical_stress[k], 1e-9));
+  // Rod 10's particle moment changes by -0.5 big in yy: a self-stress the line measure ignores.
+  const auto m = contactMoments(p), m0 = contactMoments(plain);
+  CHECK_THAT(m[10](1, 1) - m0[10](1, 1), WithinRel(-0.5 * big, 1e-12));
+}
+
+TEST_CASE("wall friction carries a rod; the bands report the walls' stresses", "[analysis][load]") {
+  // A d = 4 rod wedged across a box of width 4 at height 9.5, held by friction on both walls,
+  // above a floor rod that it does not touch.
+  const double W = 4, rho = 1, g = 2;
+  Packing p = test::emptyPacking(W, rho, g);
+  const double m_g = rho * g * rodArea(4);
+  addRod(p, 2.0, 9.5, 0.0, 4.0);
+  addRod(p, 2.0, 0.5, 0.0, 4.0);
+  const double N = 3.0;
+  addContact(p, 0, -1, Vec2(0.0, 9.5), Vec2(N, 0.25 * m_g));   // left wall
+  addContact(p, 0, -1, Vec2(W, 9.5), Vec2(-N, 0.75 * m_g));    // right wall
+  addContact(p, 1, -1, Vec2(2.0, 0.0), Vec2(0.0, m_g));        // the floor
+  const LoadProfile l = loadProfile(p, 2.0);  // y_top = 10: lines at 8, 6, 4, 2
+  REQUIRE(l.depth.size() == 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    CHECK(l.vertical_stress[k] == 0.0);  // nothing crosses a line
+    CHECK_THAT(l.wall_support[k], WithinRel(m_g / (rho * g * W * W), 1e-12));
+    CHECK_THAT(l.weight[k], WithinRel(l.wall_support[k], 1e-12));
+  }
+  REQUIRE(l.band_depth.size() == 5);
+  CHECK_THAT(l.band_depth[0], WithinRel(1.0 / W, 1e-12));
+  // Both walls' normal forces over 2 x the band height, in rho g W.
+  CHECK_THAT(l.wall_normal_stress[0], WithinRel(2 * N / (2 * 2.0) / (rho * g * W), 1e-12));
+  CHECK_THAT(l.wall_shear_stress[0], WithinRel(m_g / (2 * 2.0) / (rho * g * W), 1e-12));
+  for (std::size_t b = 1; b < 5; ++b) CHECK(l.wall_normal_stress[b] == 0.0);  // the floor is no side wall
+  CHECK_THROWS_AS(loadProfile(p, 0.0), std::invalid_argument);
+}
