@@ -75,6 +75,22 @@ def main():
         check(valid_png(os.path.join(tmp, "bare", "snapshots.png")),
               "make_all.py still draws the snapshot of an unanalysed run")
 
+        # The tables behind docs/results.md: one row per (d, Bo); the synthetic d = 2, Bo = 0 runs
+        # have the Janssen fit sigma_m = 1.9, h_s/W = 2.2 (both seeds) and a load at the deepest
+        # line x = 2 of 1.9 (1 - exp(-2 / 2.2)) = 1.134 against a weight of 1.2 (the walls carry 0.0546 of it).
+        rc, log = run([os.path.join(apps, "claims_table.py")] + runs)
+        rows = [line for line in log.splitlines() if line.startswith("| ")]
+        check(rc == 0 and len(rows) == 4, f"claims_table.py prints a header and 3 rows: {log[-500:]}")
+        check(any(r.startswith("| 2 | 0 | 40 | 2 |") and r.endswith("| 1.9 ± 0 | 2.2 ± 0 | 2/2 |") for r in rows),
+              "claims_table.py: the d = 2 fit is averaged over both seeds")
+        rc, log = run([os.path.join(apps, "janssen_table.py")] + runs)
+        rows = [line for line in log.splitlines() if line.startswith("| ")]
+        check(rc == 0 and len(rows) == 4, f"janssen_table.py prints a header and 3 rows: {log[-500:]}")
+        check(any(r.startswith("| 2 | 0 | 40 | 2 |") and "| 1.13 ± 0 | 1.2 ± 0 | 0.0546 ± 0 | 1.9 ± 0 | 2.2 ± 0 | 2/2 |" in r
+                  for r in rows), f"janssen_table.py: the load at the deepest line and its fit: {rows}")
+        rc, log = run([os.path.join(apps, "janssen_table.py"), bare])
+        check(rc != 0 and "rods analyze" in log, "janssen_table.py without /analysis fails")
+
         if os.environ.get("RODS_FIGURES_KEEP"):
             import shutil
             keep = os.environ["RODS_FIGURES_KEEP"]
