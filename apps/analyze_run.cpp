@@ -287,18 +287,16 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
     attr("force_residual_instantaneous_median", report.residual_start_median);
     attr("force_residual_p90", report.residual_p90);
   }
-  attr("janssen_sigma_m", r.janssen.sigma_m);
-  attr("janssen_sigma_m_error", r.janssen.sigma_m_error);
-  attr("janssen_h_s", r.janssen.h_s);
-  attr("janssen_h_s_error", r.janssen.h_s_error);
-  f.setAttribute("/analysis", "janssen_converged", static_cast<std::int64_t>(r.janssen.converged));
-  f.setAttribute("/analysis", "janssen_points", static_cast<std::int64_t>(r.janssen.points));
-  attr("janssen_load_sigma_m", r.janssen_load.sigma_m);
-  attr("janssen_load_sigma_m_error", r.janssen_load.sigma_m_error);
-  attr("janssen_load_h_s", r.janssen_load.h_s);
-  attr("janssen_load_h_s_error", r.janssen_load.h_s_error);
-  f.setAttribute("/analysis", "janssen_load_converged", static_cast<std::int64_t>(r.janssen_load.converged));
-  f.setAttribute("/analysis", "janssen_load_points", static_cast<std::int64_t>(r.janssen_load.points));
+  const auto fitAttributes = [&](const std::string& prefix, const analysis::JanssenFit& fit) {
+    attr((prefix + "sigma_m").c_str(), fit.sigma_m);
+    attr((prefix + "sigma_m_error").c_str(), fit.sigma_m_error);
+    attr((prefix + "h_s").c_str(), fit.h_s);
+    attr((prefix + "h_s_error").c_str(), fit.h_s_error);
+    f.setAttribute("/analysis", prefix + "converged", static_cast<std::int64_t>(fit.converged));
+    f.setAttribute("/analysis", prefix + "points", static_cast<std::int64_t>(fit.points));
+  };
+  fitAttributes("janssen_", r.janssen);
+  fitAttributes("janssen_load_", r.janssen_load);
   f.write("/analysis/density/height", r.density.y_centre);
   f.write("/analysis/density/fraction", r.density.fraction);
   f.write("/analysis/orientation/theta", r.orientation.centre);

@@ -65,14 +65,9 @@ def mean_sd(values):
 
 
 def main(argv):
-    if len(argv) < 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    try:
-        runs = common.load_runs(argv[1:])
-    except common.FigureError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    runs = common.table_runs(argv, __doc__)
+    if isinstance(runs, int):
+        return runs
     groups = defaultdict(list)
     for run in runs:
         groups[(run.d, run.bo)].append(measures(run))

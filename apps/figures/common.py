@@ -139,6 +139,19 @@ def load_runs(paths, need_analysis=True, need_final=False):
     return [Run(p, need_analysis=need_analysis, need_final=need_final) for p in paths]
 
 
+def table_runs(argv, doc):
+    """Entry point of the table scripts: the analysed runs named in argv, or an exit code (usage: 2,
+    a bad input: 1, reported on stderr)."""
+    if len(argv) < 2:
+        print(doc, file=sys.stderr)
+        return 2
+    try:
+        return load_runs(argv[1:])
+    except FigureError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
+
+
 def main(make, doc, need_analysis=True, need_final=False):
     """Standard entry point: parse arguments, load runs, call make(runs, out), report errors."""
     out, paths = parse_args(sys.argv, doc)

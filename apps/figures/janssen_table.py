@@ -50,14 +50,9 @@ def measures(run):
 
 
 def main(argv):
-    if len(argv) < 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    try:
-        runs = common.load_runs(argv[1:])
-    except common.FigureError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+    runs = common.table_runs(argv, __doc__)
+    if isinstance(runs, int):
+        return runs
     missing = [r.path for r in runs if "load/depth" not in r.data]
     if missing:
         print(f"error: no /analysis/load in {', '.join(missing)}; rerun `rods analyze RUN --average stored` "
