@@ -70,6 +70,15 @@ int resume(const std::string& path, const std::vector<std::string>& sets, int th
   return report(rods::resumeDeposition(path, sets, o), path);
 }
 
+// "sigma_m = .. +- .. rho g W, h_s/W = .. +- .." for a converged fit.
+std::string describe(const rods::analysis::JanssenFit& fit) {
+  if (!fit.converged) return "did not converge";
+  char b[160];
+  std::snprintf(b, sizeof b, "sigma_m = %.4g +- %.2g rho g W, h_s/W = %.3g +- %.2g", fit.sigma_m, fit.sigma_m_error,
+                fit.h_s, fit.h_s_error);
+  return b;
+}
+
 int analyze(const std::vector<std::string>& paths, const std::string& average, int threads) {
   const rods::AveragingRequest request = rods::parseAveraging(average, threads);
   for (const std::string& given : paths) {
@@ -88,14 +97,10 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
                   s.averaging.total_seconds, s.averaging.ke_start, s.averaging.ke_end,
                   s.averaging.residual_start_median, s.averaging.residual_median, s.averaging.residual_p90,
                   s.averaging.displacement_median);
-    std::printf("%s: %d rods, d = %g, Bo = %g: bulk area fraction %.4f; Janssen fit of the RVE pressure: "
-                "sigma_m = %.4g +- %.2g rho g W, h_s/W = %.3g +- %.2g%s; of the vertical load: sigma_m = %.4g +- "
-                "%.2g rho g W, h_s/W = %.3g +- %.2g%s; wrote /analysis and %s/*.csv\n",
-                path.c_str(), s.rods, s.aspect_ratio, s.bond_number, s.bulk_fraction, s.janssen.sigma_m,
-                s.janssen.sigma_m_error, s.janssen.h_s, s.janssen.h_s_error,
-                s.janssen.converged ? "" : " (fit did not converge)", s.janssen_load.sigma_m,
-                s.janssen_load.sigma_m_error, s.janssen_load.h_s, s.janssen_load.h_s_error,
-                s.janssen_load.converged ? "" : " (fit did not converge)", s.csv_dir.c_str());
+    std::printf("%s: %d rods, d = %g, Bo = %g: bulk area fraction %.4f; Janssen fit of the RVE pressure: %s; "
+                "of the vertical load: %s; wrote /analysis and %s/*.csv\n",
+                path.c_str(), s.rods, s.aspect_ratio, s.bond_number, s.bulk_fraction, describe(s.janssen).c_str(),
+                describe(s.janssen_load).c_str(), s.csv_dir.c_str());
   }
   return 0;
 }
