@@ -72,8 +72,8 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
   }
 
   // The averaged analysis continues the final checkpoint and balances the settled packing.
-  analysis::AnalysisOptions fine;  // the pile is a few rod widths high: load lines every 0.75 w
-  fine.load_line_spacing_in_d = 0.25;
+  analysis::AnalysisOptions fine;  // the pile is a few rod widths high: load lines every 0.3 w
+  fine.load_line_spacing_in_d = 0.1;
   const AnalyzeSummary avg = analyzeRunFile(r.run_file, fine, parseAveraging("auto", 2));
   CHECK(avg.averaged);
   CHECK(avg.averaging.residual_median < kAveragingTolerance);
@@ -99,7 +99,7 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
     CHECK(f.length("/analysis/wall/normal_stress") == vertical.size() + 1);
   }
   REQUIRE(vertical.size() >= 3);
-  CHECK(weight_above.back() > 10 * rod_weight);  // the lines reach well into the pile
+  CHECK(weight_above.back() > 3 * rod_weight);  // the lines reach into the pile (down to d/2 above the floor)
   for (std::size_t k = 0; k < vertical.size(); ++k) {
     INFO("line " << k << ": load " << vertical[k] << " + wall support " << support[k] << " against weight "
                  << weight_above[k] << " (one rod " << rod_weight << ")");

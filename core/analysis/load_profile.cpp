@@ -34,7 +34,10 @@ LoadProfile loadProfile(const Packing& p, double spacing) {
   r.spacing = spacing;
   const double W = p.box_width, unit = stressUnit(p) * W;
   const double weight_of_area = p.density * p.gravity;  // force per rod area
-  const int lines = std::max(0, static_cast<int>(std::ceil(r.y_top / spacing)) - 1);
+  // Lines stop half a rod length above the floor: no rod with its centre above such a line can
+  // touch the floor, so S is the side walls' support alone.
+  const double lowest = 0.5 * maxAspectRatio(p);
+  const int lines = std::max(0, static_cast<int>(std::ceil((r.y_top - lowest) / spacing)) - 1);
 
   std::vector<double> line_y(lines);
   for (int k = 0; k < lines; ++k) line_y[k] = r.y_top - (k + 1) * spacing;
@@ -94,7 +97,7 @@ LoadProfile loadProfile(const Packing& p, double spacing) {
     r.rods_above.push_back(N);
   }
   for (int b = 0; b < bands; ++b) {
-    const double top = r.y_top - b * spacing, bottom = std::max(0.0, top - spacing);
+    const double top = r.y_top - b * spacing, bottom = b + 1 < bands ? top - spacing : 0.0;
     const double h = top - bottom;
     if (!(h > 0)) continue;
     r.band_depth.push_back((r.y_top - 0.5 * (top + bottom)) / W);

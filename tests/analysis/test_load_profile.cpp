@@ -18,7 +18,13 @@ TEST_CASE("the load across a line of a stacked column is the weight above it", "
   for (double spacing : {1.0, 2.5, 3.7}) {
     const LoadProfile l = loadProfile(p, spacing);
     CHECK(l.y_top == Approx(n));
-    REQUIRE(l.depth.size() == static_cast<std::size_t>(std::ceil(n / spacing) - 1));
+    // Lines while more than d/2 above the floor.
+    REQUIRE(l.depth.size() == static_cast<std::size_t>(std::ceil((n - 0.5 * d) / spacing) - 1));
+    CHECK(n - l.depth.size() * spacing > 0.5 * d);
+    CHECK(n - (l.depth.size() + 1) * spacing <= 0.5 * d);
+    REQUIRE(l.band_depth.size() == l.depth.size() + 1);
+    // The last band reaches down to the floor.
+    CHECK_THAT(l.band_depth.back(), WithinRel(0.5 * (n + l.depth.size() * spacing) / W, 1e-12));
     for (std::size_t k = 0; k < l.depth.size(); ++k) {
       const double y = n - (k + 1) * spacing;
       // Rods whose centre (j + 1/2) lies strictly above y (a centre on the line is below it):
@@ -65,18 +71,19 @@ TEST_CASE("wall friction carries a rod; the bands report the walls' stresses", "
   addContact(p, 0, -1, Vec2(0.0, 9.5), Vec2(N, 0.25 * m_g));   // left wall
   addContact(p, 0, -1, Vec2(W, 9.5), Vec2(-N, 0.75 * m_g));    // right wall
   addContact(p, 1, -1, Vec2(2.0, 0.0), Vec2(0.0, m_g));        // the floor
-  const LoadProfile l = loadProfile(p, 2.0);  // y_top = 10: lines at 8, 6, 4, 2
-  REQUIRE(l.depth.size() == 4);
-  for (std::size_t k = 0; k < 4; ++k) {
+  const LoadProfile l = loadProfile(p, 2.0);  // y_top = 10: lines at 8, 6, 4 (not 2: d/2 above the floor)
+  REQUIRE(l.depth.size() == 3);
+  for (std::size_t k = 0; k < 3; ++k) {
     CHECK(l.vertical_stress[k] == 0.0);  // nothing crosses a line
     CHECK_THAT(l.wall_support[k], WithinRel(m_g / (rho * g * W * W), 1e-12));
     CHECK_THAT(l.weight[k], WithinRel(l.wall_support[k], 1e-12));
   }
-  REQUIRE(l.band_depth.size() == 5);
+  REQUIRE(l.band_depth.size() == 4);
+  CHECK_THAT(l.band_depth[3], WithinRel(8.0 / W, 1e-12));  // the last band: y from 4 down to 0
   CHECK_THAT(l.band_depth[0], WithinRel(1.0 / W, 1e-12));
   // Both walls' normal forces over 2 x the band height, in rho g W.
   CHECK_THAT(l.wall_normal_stress[0], WithinRel(2 * N / (2 * 2.0) / (rho * g * W), 1e-12));
   CHECK_THAT(l.wall_shear_stress[0], WithinRel(m_g / (2 * 2.0) / (rho * g * W), 1e-12));
-  for (std::size_t b = 1; b < 5; ++b) CHECK(l.wall_normal_stress[b] == 0.0);  // the floor is no side wall
+  for (std::size_t b = 1; b < 4; ++b) CHECK(l.wall_normal_stress[b] == 0.0);  // the floor is no side wall
   CHECK_THROWS_AS(loadProfile(p, 0.0), std::invalid_argument);
 }
