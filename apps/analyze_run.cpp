@@ -37,8 +37,17 @@ void setSceneUnits(const h5::File& f, Packing& p) {
 }  // namespace
 
 AveragingRequest parseAveraging(const std::string& text, int threads) {
-  if (text == "auto") return {kDefaultAveragingSeconds, threads, true, false};
-  if (text == "stored") return {0, threads, false, true};
+  AveragingRequest r;
+  r.threads = threads;
+  if (text == "auto") {
+    r.seconds = kDefaultAveragingSeconds;
+    r.automatic = true;
+    return r;
+  }
+  if (text == "stored") {
+    r.stored = true;
+    return r;
+  }
   std::size_t used = 0;
   double seconds = NAN;
   try {
@@ -49,7 +58,8 @@ AveragingRequest parseAveraging(const std::string& text, int threads) {
     throw ConfigError("averaging '" + text + "': allowed are \"auto\" (windows of 0.2 s, doubling until "
                       "the averaged network balances), \"stored\" (the averaged packing of an earlier "
                       "analysis) or seconds >= 0 (0: no averaging)");
-  return {seconds, threads, false, false};
+  r.seconds = seconds;
+  return r;
 }
 
 std::string finalCheckpointOf(const std::string& path) {
@@ -227,7 +237,8 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   } else if (averaging.seconds > 0) {
     Checkpoint c = readCheckpoint(finalCheckpointOf(path));
     p = averaging.automatic ? balancedAveragedPacking(c.world, averaging.seconds, kMaxAveragingWindow,
-                                                      kAveragingTolerance, averaging.threads, report)
+                                                      kAveragingTolerance, averaging.threads, report,
+                                                      averaging.on_window)
                             : averagedPacking(c.world, averaging.seconds, averaging.threads, report);
     const h5::File f(path, h5::File::ReadOnly);
     setSceneUnits(f, p);

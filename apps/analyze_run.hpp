@@ -22,6 +22,7 @@ struct AveragingRequest {
   // Reuse the averaged packing an earlier analysis stored in /analysis/packing (same final
   // state), so that new measurements need no new simulation.
   bool stored = false;
+  WindowDone on_window;  // progress of the automatic mode (may be empty)
 };
 
 // Parses the --average / campaign value: "auto", "stored" or seconds >= 0; throws ConfigError.

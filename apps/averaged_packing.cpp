@@ -183,7 +183,7 @@ analysis::Packing averagedPacking(World& w, double seconds, int threads, Averagi
 }
 
 analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double max_window, double tolerance,
-                                          int threads, AveragingReport& report) {
+                                          int threads, AveragingReport& report, const WindowDone& on_window) {
   const ParticleStore& ps = w.particles;
   std::vector<Vec2> start;
   for (int i = ps.first_mobile; i < ps.size(); ++i) start.push_back(ps.position(i));
@@ -192,6 +192,7 @@ analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double
   for (int k = 1;; ++k, window *= 2) {
     analysis::Packing p = averagedPacking(w, window, threads, report);
     total += report.seconds;
+    if (on_window) on_window(k, report);
     if (k == 1) {
       start_residual = report.residual_start_median;
       start_ke = report.ke_start;

@@ -10,6 +10,7 @@
 // above the weight-driven stresses the paper measures. Their time average over many periods is
 // the network's equilibrium (the oscillation is linear about it), so the analysis can use it.
 #include <cstdint>
+#include <functional>
 
 #include "analysis/packing.hpp"
 #include "world.hpp"
@@ -48,10 +49,14 @@ struct AveragingReport {
 // w is advanced to the window's end.
 analysis::Packing averagedPacking(World& w, double seconds, int threads, AveragingReport& report);
 
+// Called after each window of the automatic mode with its number (1, 2, ...) and its report:
+// progress for long averages (a 0.8 s window of 3000 rods takes minutes).
+using WindowDone = std::function<void(int window, const AveragingReport& report)>;
+
 // Automatic mode: windows of `first_seconds`, then twice as long each time, continuing the state,
 // until the averaged network's median force imbalance is at most `tolerance` m g or the window
 // reached `max_window` seconds; returns the last window's packing (report.windows, total_seconds).
 analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double max_window, double tolerance,
-                                          int threads, AveragingReport& report);
+                                          int threads, AveragingReport& report, const WindowDone& on_window = {});
 
 }  // namespace rods

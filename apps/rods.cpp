@@ -3,6 +3,7 @@
 // packing; `rods info RUN.h5` summarises a run file.
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -80,7 +81,15 @@ std::string describe(const rods::analysis::JanssenFit& fit) {
 }
 
 int analyze(const std::vector<std::string>& paths, const std::string& average, int threads) {
-  const rods::AveragingRequest request = rods::parseAveraging(average, threads);
+  rods::AveragingRequest request = rods::parseAveraging(average, threads);
+  std::chrono::steady_clock::time_point started;  // of the run being analysed
+  request.on_window = [&](int window, const rods::AveragingReport& r) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::printf("  window %d: %g s (%llu steps), force balance %.2g m g (target %g), %.0f s of wall time so far\n",
+                window, r.seconds, static_cast<unsigned long long>(r.steps), r.residual_median,
+                rods::kAveragingTolerance, wall);
+    std::fflush(stdout);
+  };
   for (const std::string& given : paths) {
     const std::string path = std::filesystem::is_directory(given) ? given + "/run.h5" : given;
     if (request.seconds > 0) {
@@ -88,6 +97,7 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
                   request.automatic ? ", doubling until the averaged network balances" : "");
       std::fflush(stdout);
     }
+    started = std::chrono::steady_clock::now();
     const rods::AnalyzeSummary s = rods::analyzeRunFile(path, {}, request);
     if (s.averaged)
       std::printf("  last window %g s (%llu steps; %d window(s), %g s simulated); KE/rod %.2e -> %.2e; force "

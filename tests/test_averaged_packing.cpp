@@ -83,8 +83,16 @@ TEST_CASE("automatic averaging doubles the window until the network balances", "
   CHECK_THAT(report.seconds, WithinRel(0.01 * (1 << (report.windows - 1)), 1e-9));
   CHECK(report.residual_start_median > 0.1);  // of the state it started from, not of a later window
   // A window cap stops the doubling even when the tolerance is not met.
+  // Each window reports as it ends (progress for long averages).
   World v = bouncingRod(2e-4);
-  balancedAveragedPacking(v, 0.01, 0.04, 0.0, 1, report);
+  std::vector<double> reported;
+  balancedAveragedPacking(v, 0.01, 0.04, 0.0, 1, report,
+                          [&](int k, const AveragingReport& r) {
+                            CHECK(k == static_cast<int>(reported.size()) + 1);
+                            reported.push_back(r.seconds);
+                          });
+  REQUIRE(reported.size() == 3);
+  for (int k = 0; k < 3; ++k) CHECK_THAT(reported[k], WithinRel(0.01 * (1 << k), 1e-9));
   CHECK(report.windows == 3);  // 0.01, 0.02, 0.04
   CHECK_THAT(report.total_seconds, WithinRel(0.07, 1e-9));
   CHECK(p.contactCount() == 2);
