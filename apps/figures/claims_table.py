@@ -1,4 +1,4 @@
-"""The measures behind the paper's six claims (model.md), per (d, Bo), averaged over seeds,
+"""The measures behind the paper's six claims (model.md), per (d, Bo, N), averaged over seeds,
 as a markdown table on stdout.
 
 usage: /usr/bin/python3 apps/figures/claims_table.py RUN.h5 [RUN.h5 ...]
@@ -70,13 +70,13 @@ def main(argv):
         return runs
     groups = defaultdict(list)
     for run in runs:
-        groups[(run.d, run.bo)].append(measures(run))
+        groups[(run.d, run.bo, int(run.attrs["rods"]))].append(measures(run))
     cols = ["d", "Bo", "N", "seeds", "bulk phi", "profile sd/mean", "f flat", "f standing",
             "f peak (deg from flat)", "Q first max", "Q max near r=d", "P(phi) vertical", "sigma_m", "h_s/W", "fits"]
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))
-    for (d, bo) in sorted(groups):
-        g = groups[(d, bo)]
+    for (d, bo, n) in sorted(groups):  # runs of another N are another row
+        g = groups[(d, bo, n)]
         row = [common.fmt_num(d), plain_bo(bo), str(g[0]["rods"]), str(len(g))]
         for key in ("phi", "profile_spread", "f_flat", "f_stand", "theta_peak", "q_first", "q_near_d",
                     "p_vertical", "sigma_m", "h_s"):

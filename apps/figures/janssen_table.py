@@ -1,4 +1,4 @@
-"""Janssen's picture checked against the walls, per (d, Bo), averaged over seeds, as a markdown
+"""Janssen's picture checked against the walls, per (d, Bo, N), averaged over seeds, as a markdown
 table on stdout (docs/analysis.md, "Load profile"; runs analysed by rods >= 0.5.0).
 
 usage: /usr/bin/python3 apps/figures/janssen_table.py RUN.h5 [RUN.h5 ...]
@@ -60,13 +60,13 @@ def main(argv):
         return 1
     groups = {}
     for run in runs:
-        groups.setdefault((run.d, run.bo), []).append(measures(run))
+        groups.setdefault((run.d, run.bo, int(run.attrs["rods"])), []).append(measures(run))
     cols = ["d", "Bo", "N", "seeds", "depth y_max/W", "T/W deepest", "G/W deepest", "walls carry S/G",
             "load sigma_m", "load h_s/W", "fits", "sigma_w lower half", "K", "mu_w", "1/(2 mu_w K)"]
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))
-    for (d, bo) in sorted(groups):
-        g = groups[(d, bo)]
+    for (d, bo, n) in sorted(groups):  # runs of another N are another row
+        g = groups[(d, bo, n)]
         row = [common.fmt_num(d), plain_bo(bo), str(g[0]["rods"]), str(len(g))]
         for key in ("depth", "load", "weight", "wall_share", "sigma_m", "h_s"):
             row.append(mean_sd([m[key] for m in g]))
