@@ -348,7 +348,7 @@ void checkSameScene(const std::string& run_file, const SceneConfig& planned, con
 
 }  // namespace
 
-std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods) {
+std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods, bool reanalyze) {
   const std::string threads = std::to_string(c.threads_per_run);
   std::vector<PlannedRun> plan;
   for (double d : c.aspect_ratios)
@@ -380,8 +380,13 @@ std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods)
             if (changeableOnResume(a.substr(0, a.find('=')))) r.simulate.insert(r.simulate.end(), {"--set", a});
           r.simulate.insert(r.simulate.end(), {"--threads", threads, "--quiet"});
         }
+        std::string average = c.average;
+        if (reanalyze && r.state == RunState::Done) {
+          r.state = RunState::Analyze;
+          if (c.average != "0" && hasGroup(run_file, "/analysis/packing")) average = "stored";
+        }
         if (r.state != RunState::Done)
-          r.analyze = {rods, "analyze", run_file, "--average", c.average, "--threads", threads};
+          r.analyze = {rods, "analyze", run_file, "--average", average, "--threads", threads};
         plan.push_back(std::move(r));
       }
   return plan;
@@ -706,7 +711,7 @@ int makeFigures(const Campaign& c, const std::vector<std::string>& run_files, co
 
 int runCampaign(const std::string& campaign_toml, const std::string& rods, const CampaignOptions& o) {
   const Campaign c = loadCampaign(campaign_toml);
-  std::vector<PlannedRun> plan = planCampaign(c, rods);
+  std::vector<PlannedRun> plan = planCampaign(c, rods, o.reanalyze);
   if (o.dry_run) {
     printPlan(c, plan);
     return 0;

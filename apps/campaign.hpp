@@ -49,12 +49,15 @@ struct PlannedRun {
   std::vector<std::string> analyze;   // argv of `rods analyze RUN.h5`
 };
 
-// The runs in grid order (d, then Bo, then seed), with their state read from disk.
-std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods_executable);
+// The runs in grid order (d, then Bo, then seed), with their state read from disk. With
+// `reanalyze`, finished and analysed runs are analysed again (after an upgrade of the analysis):
+// from their stored averaged packing (`--average stored`) where they have one, else as new.
+std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods_executable, bool reanalyze = false);
 
 struct CampaignOptions {
   bool quiet = false;    // no per-run progress lines (the final report is still printed)
   bool dry_run = false;  // print the plan only
+  bool reanalyze = false;  // analyse finished runs again (planCampaign)
 };
 
 // Runs the campaign; returns the process exit code: 0 when every run finished and was analysed

@@ -196,6 +196,9 @@ int main(int argc, char** argv) {
   cam->add_option("file", campaign_path, "campaign file (TOML)")->required();
   cam->add_flag("--dry-run", campaign_dry, "print the runs and their commands only");
   cam->add_flag("--quiet", campaign_quiet, "no per-run start/finish lines");
+  bool campaign_reanalyze = false;
+  cam->add_flag("--reanalyze", campaign_reanalyze,
+                "analyse finished runs again (from their stored averaged packing where they have one)");
 
   std::string info_path;
   CLI::App* inf = app.add_subcommand("info", "summarise a run file");
@@ -214,7 +217,7 @@ int main(int argc, char** argv) {
     if (*ana) return analyze(analyze_paths, analyze_average, analyze_threads);
     if (*cam)
       return rods::runCampaign(campaign_path, std::filesystem::canonical("/proc/self/exe").string(),
-                               {campaign_quiet, campaign_dry});
+                               {campaign_quiet, campaign_dry, campaign_reanalyze});
     if (*inf) return info(info_path);
   } catch (const rods::RunUnstable& e) {
     std::cerr << "rods: error: " << e.what() << "\n";

@@ -194,6 +194,20 @@ TEST_CASE("the plan follows what each run folder holds", "[campaign]") {
   CHECK(plan[2].analyze.empty());
   CHECK(plan[3].state == RunState::New);
 
+  // --reanalyze: the analysed run is analysed again, from its stored averaged packing once it
+  // has one; the others are planned as before.
+  {
+    const std::vector<PlannedRun> again = planCampaign(c, "/x/rods", true);
+    CHECK(again[2].state == RunState::Analyze);
+    CHECK(again[2].analyze == std::vector<std::string>{"/x/rods", "analyze", again[2].dir + "/run.h5", "--average",
+                                                       "auto", "--threads", "1"});
+    CHECK(again[1].analyze == plan[1].analyze);
+    CHECK(again[0].state == RunState::Resume);
+    h5::File((out / "d2_bo1e4_seed1" / "run.h5").string(), h5::File::ReadWrite).createGroup("/analysis/packing");
+    CHECK(planCampaign(c, "/x/rods", true)[2].analyze[4] == "stored");
+    CHECK(planCampaign(c, "/x/rods")[2].state == RunState::Done);
+  }
+
   // A folder holding a run of another scene is refused, not skipped.
   std::string text = edit("\"particles.count\" = 300", "\"particles.count\" = 500");
   const Campaign bigger = parse(text.replace(text.find("OUTDIR"), 6, out.string()));
