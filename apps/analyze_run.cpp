@@ -151,10 +151,15 @@ std::vector<double> reals(const std::vector<T>& v) {
   return std::vector<double>(v.begin(), v.end());
 }
 
-// The averaged packing is kept in /analysis/packing, tied to /final by its state hash, so that a
-// later `--average stored` measures it again without simulating.
+// The averaged packing is kept in its own top-level group, tied to /final by its state hash, so
+// that a later `--average stored` measures it again without simulating. It is written as soon as
+// it is computed (minutes of simulation), and re-analysing (any --average) leaves it alone; only a
+// new average replaces it.
+const std::string kStoredPacking = "/averaged_packing";
+
 void writeStoredPacking(h5::File& f, const Packing& p, const AveragingReport& r, const std::string& final_hash) {
-  const std::string g = "/analysis/packing";
+  const std::string& g = kStoredPacking;
+  if (f.exists(g)) f.remove(g);
   f.createGroup(g);
   f.setAttribute(g, "state_hash", final_hash);
   const auto attr = [&](const char* name, double v) { f.setAttribute(g, name, v); };
@@ -184,9 +189,9 @@ void writeStoredPacking(h5::File& f, const Packing& p, const AveragingReport& r,
 }
 
 Packing readStoredPacking(const h5::File& f, const std::string& path, AveragingReport& r) {
-  const std::string g = "/analysis/packing";
+  const std::string& g = kStoredPacking;
   if (!f.exists(g))
-    throw std::runtime_error("run file '" + path + "' has no stored averaged packing (/analysis/packing); "
+    throw std::runtime_error("run file '" + path + "' has no stored averaged packing (" + g + "); "
                              "analyse it with --average auto first");
   if (f.attributeText(g, "state_hash") != f.attributeText("/final", "state_hash"))
     throw std::runtime_error("the averaged packing stored in '" + path + "' belongs to another final state "
@@ -212,6 +217,9 @@ Packing readStoredPacking(const h5::File& f, const std::string& path, AveragingR
   p.a.assign(a.begin(), a.end());
   p.b.assign(b.begin(), b.end());
   const std::vector<double> point = f.readReal(g + "/contact_point"), force = f.readReal(g + "/contact_force");
+  if (b.size() != a.size() || point.size() != 2 * a.size() || force.size() != 2 * a.size())
+    throw std::runtime_error("the averaged packing stored in '" + path + "' is damaged (its contact datasets "
+                             "differ in length); analyse the run with --average auto");
   for (std::size_t c = 0; c < a.size(); ++c) {
     p.px.push_back(point[2 * c]);
     p.py.push_back(point[2 * c + 1]);
@@ -240,9 +248,11 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
                                                       kAveragingTolerance, averaging.threads, report,
                                                       averaging.on_window)
                             : averagedPacking(c.world, averaging.seconds, averaging.threads, report);
-    const h5::File f(path, h5::File::ReadOnly);
+    h5::File f(path, h5::File::ReadWrite);
     setSceneUnits(f, p);
     analysis::validate(p);
+    writeStoredPacking(f, p, report, f.attributeText("/final", "state_hash"));
+    f.flush();
   } else {
     p = packingFromRunFile(path);
   }
@@ -329,7 +339,6 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   f.write("/analysis/wall/depth", r.load.band_depth);
   f.write("/analysis/wall/normal_stress", r.load.wall_normal_stress);
   f.write("/analysis/wall/shear_stress", r.load.wall_shear_stress);
-  if (averaged) writeStoredPacking(f, p, report, f.attributeText("/final", "state_hash"));
   std::vector<double> sigma, major, minor, phi;
   for (std::size_t i = 0; i < r.particle_stress.sigma.size(); ++i) {
     const analysis::Tensor2& t = r.particle_stress.sigma[i];

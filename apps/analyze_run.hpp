@@ -19,7 +19,7 @@ struct AveragingRequest {
   double seconds = 0;
   int threads = 0;  // 0: all cores
   bool automatic = false;
-  // Reuse the averaged packing an earlier analysis stored in /analysis/packing (same final
+  // Reuse the averaged packing an earlier analysis stored in /averaged_packing (same final
   // state), so that new measurements need no new simulation.
   bool stored = false;
   WindowDone on_window;  // progress of the automatic mode (may be empty)

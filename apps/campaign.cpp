@@ -383,7 +383,7 @@ std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods,
         std::string average = c.average;
         if (reanalyze && r.state == RunState::Done) {
           r.state = RunState::Analyze;
-          if (c.average != "0" && hasGroup(run_file, "/analysis/packing")) average = "stored";
+          if (c.average != "0" && hasGroup(run_file, "/averaged_packing")) average = "stored";
         }
         if (r.state != RunState::Done)
           r.analyze = {rods, "analyze", run_file, "--average", average, "--threads", threads};

@@ -185,7 +185,7 @@ int main(int argc, char** argv) {
                   "continue the final state (its checkpoint) and analyse its time average: auto (windows of "
                   "0.2 s, doubling up to 1.6 s until the averaged network balances to 0.05 m g per rod), "
                   "SECONDS (one window), stored (the averaged packing an earlier analysis kept in "
-                  "/analysis/packing: new measurements without simulating), or 0 (analyse /final as it is)")
+                  "/averaged_packing: new measurements without simulating), or 0 (analyse /final as it is)")
       ->capture_default_str();
   ana->add_option("--threads", analyze_threads, "worker threads for the averaging (0: all cores)")
       ->check(CLI::Range(0, 4096));

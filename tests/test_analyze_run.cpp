@@ -85,17 +85,16 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
   // equilibrium of the rods above, up to the averaged network's imbalance (median < 0.05 m g
   // per rod; seen: 7e-4 m g at most). Measuring the force on the lower rod instead would miss
   // by twice the load, tens of rod weights.
-  std::vector<double> vertical, support, weight_above, depth_before, load_before;
+  std::vector<double> vertical, support, weight_above;
   double rod_weight = 0, bulk_before = 0;
   {
     const h5::File f(r.run_file, h5::File::ReadOnly);
     vertical = f.readReal("/analysis/load/vertical_stress");
     support = f.readReal("/analysis/load/wall_support");
     weight_above = f.readReal("/analysis/load/weight");
-    load_before = f.readReal("/analysis/load/vertical_stress");
     bulk_before = f.attributeReal("/analysis", "bulk_fraction");
     rod_weight = analysis::rodArea(3) / (f.attributeReal("/analysis", "box_width") * f.attributeReal("/analysis", "box_width"));
-    CHECK(f.length("/analysis/packing/x") == 40);
+    CHECK(f.length("/averaged_packing/x") == 40);
     CHECK(f.length("/analysis/wall/normal_stress") == vertical.size() + 1);
   }
   REQUIRE(vertical.size() >= 3);
@@ -117,9 +116,17 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
   {
     const h5::File f(r.run_file, h5::File::ReadOnly);
     CHECK(f.attributeReal("/analysis", "bulk_fraction") == bulk_before);
-    CHECK(f.readReal("/analysis/load/vertical_stress") == load_before);
+    CHECK(f.readReal("/analysis/load/vertical_stress") == vertical);
     CHECK(f.attributeReal("/analysis", "average_seconds") == avg.averaging.seconds);
   }
+  // Analysing /final as it is keeps the stored average for later.
+  analyzeRunFile(r.run_file, fine, parseAveraging("0", 2));
+  CHECK(h5::File(r.run_file, h5::File::ReadOnly).attributeReal("/analysis", "average_seconds") == 0.0);
+  CHECK(analyzeRunFile(r.run_file, fine, parseAveraging("stored", 2)).bulk_fraction == avg.bulk_fraction);
+  // A stored average of another final state (the run was continued) is refused.
+  h5::File(r.run_file, h5::File::ReadWrite).setAttribute("/averaged_packing", "state_hash", std::string("0"));
+  CHECK_THROWS_WITH(analyzeRunFile(r.run_file, fine, parseAveraging("stored", 2)),
+                    Catch::Contains("another final state") && Catch::Contains("--average auto"));
 }
 
 TEST_CASE("averaging needs the run's final checkpoint and says so", "[analyze]") {

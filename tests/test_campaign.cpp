@@ -203,7 +203,7 @@ TEST_CASE("the plan follows what each run folder holds", "[campaign]") {
                                                        "auto", "--threads", "1"});
     CHECK(again[1].analyze == plan[1].analyze);
     CHECK(again[0].state == RunState::Resume);
-    h5::File((out / "d2_bo1e4_seed1" / "run.h5").string(), h5::File::ReadWrite).createGroup("/analysis/packing");
+    h5::File((out / "d2_bo1e4_seed1" / "run.h5").string(), h5::File::ReadWrite).createGroup("/averaged_packing");
     CHECK(planCampaign(c, "/x/rods", true)[2].analyze[4] == "stored");
     CHECK(planCampaign(c, "/x/rods")[2].state == RunState::Done);
   }

@@ -2,8 +2,8 @@
 """Vertical load and wall stresses against depth (beyond the paper; docs/analysis.md, "Load
 profile"). Left, per d: the mean vertical stress T/W carried across horizontal lines (points),
 the weight above per width (dashed: what the lines would carry without wall support) and the
-Janssen fit of T/W (solid). Right: the mean normal stress on the side walls per band (log
-scale). Units rho g W, depth x = h / W; one colour per Bo."""
+Janssen fit of T/W (solid). Right: the mean normal stress on the side walls per band
+(compression positive; cohesive walls can pull; symmetric log scale, linear within +-0.05). Units rho g W, depth x = h / W; one colour per Bo."""
 import os
 import sys
 sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
@@ -46,7 +46,7 @@ def make(runs, out):
                     xs = np.linspace(0, float(np.max(x)), 200)
                     load_ax.plot(xs, sm * (1 - np.exp(-xs / hs)), "-", lw=1.2, color=colours[bo])
                 xw, sw = run.dataset("wall/depth"), run.dataset("wall/normal_stress")
-                keep = sw > 0
+                keep = np.isfinite(sw)
                 wall_ax.plot(xw[keep], sw[keep], MARKERS[i % len(MARKERS)] + "-", ms=3, lw=0.6,
                              mfc="none", color=colours[bo], label=name)
         load_ax.axhline(0, color="k", lw=0.5)
@@ -57,7 +57,8 @@ def make(runs, out):
         load_ax.legend(fontsize=7, loc="upper left",
                        title=r"points: $T/W$; dashed: weight above / W; lines: Janssen fit",
                        title_fontsize=7)
-        wall_ax.set_yscale("log")
+        wall_ax.set_yscale("symlog", linthresh=0.05)
+        wall_ax.axhline(0, color="k", lw=0.5)
         wall_ax.set_title(f"d={common.fmt_num(d)}: normal stress on the side walls")
         wall_ax.set_xlabel("depth x = h / W")
         wall_ax.set_ylabel(r"$\sigma_w$ / ($\rho g W$)")

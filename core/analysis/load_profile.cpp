@@ -69,7 +69,9 @@ LoadProfile loadProfile(const Packing& p, double spacing) {
       dS[first_below[w.rod]] += w.fy;
       if (w.side) {
         const int band = std::clamp(static_cast<int>(std::floor((r.y_top - w.py) / spacing)), 0, bands - 1);
-        band_fx[band] += std::abs(w.fx);
+        // Compression positive: the left wall pushes rods to +x, the right wall to -x; a cohesive
+        // wall contact that pulls counts negative.
+        band_fx[band] += w.px < 0.5 * W ? w.fx : -w.fx;
         band_fy[band] += w.fy;
       }
       continue;

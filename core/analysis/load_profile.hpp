@@ -15,8 +15,9 @@
 // Stresses are in units of rho g W (stressUnit()); depth x = (y_top - y_k) / W.
 //
 // The walls' own load profile, per band between consecutive lines (contact points in the band,
-// both side walls, divided by 2 x band height): the mean wall normal stress sigma_w and the
-// mean wall shear tau_w (upward force on the rods positive). Janssen's ratio K = sigma_w /
+// both side walls, divided by 2 x band height): the mean wall normal stress sigma_w (compression
+// positive: a cohesive contact pulling on the wall counts negative) and the mean wall shear tau_w
+// (upward force on the rods positive). Janssen's ratio K = sigma_w /
 // (T / W) and the mobilised wall friction tau_w / sigma_w follow from these.
 #include <vector>
 

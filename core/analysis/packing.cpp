@@ -23,6 +23,8 @@ void validate(const Packing& p) {
       if (end < -1 || end >= rods)
         throw std::invalid_argument("Packing: contact " + std::to_string(c) +
                                     " names rod " + std::to_string(end));
+    if (p.a[c] < 0 && p.b[c] < 0)
+      throw std::invalid_argument("Packing: contact " + std::to_string(c) + " joins two walls");
   }
 }
 

@@ -26,7 +26,7 @@ struct Packing {
 };
 
 // Throws std::invalid_argument when array lengths disagree, a contact names a rod that does not
-// exist, or the box width is not positive.
+// exist or joins two walls, or the box width is not positive.
 void validate(const Packing& p);
 
 // Area of a rod of aspect ratio d and width 1.

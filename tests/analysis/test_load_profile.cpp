@@ -43,7 +43,9 @@ TEST_CASE("the load across a line of a stacked column is the weight above it", "
 
 TEST_CASE("self-equilibrated forces carry no load; the RVE stress sees them", "[analysis][load]") {
   // A cohesive pair pulling with 1e4 times the weight and Hertz pushing back at a contact half a
-  // rod higher: the net force on the upper rod is unchanged, but the branch lengths differ.
+  // width higher (at the upper rod's centre height): the net force on the upper rod is unchanged,
+  // but the branch lengths differ. (The two cancel under any sign convention: this shows the
+  // invariance, the other cases test the signs.)
   const double d = 5, W = d;
   Packing p = test::stackedColumn(20, d, 1, 1);
   const Packing plain = p;
@@ -86,4 +88,47 @@ TEST_CASE("wall friction carries a rod; the bands report the walls' stresses", "
   CHECK_THAT(l.wall_shear_stress[0], WithinRel(m_g / (2 * 2.0) / (rho * g * W), 1e-12));
   for (std::size_t b = 1; b < 4; ++b) CHECK(l.wall_normal_stress[b] == 0.0);  // the floor is no side wall
   CHECK_THROWS_AS(loadProfile(p, 0.0), std::invalid_argument);
+}
+
+TEST_CASE("the load does not depend on which side of a contact is a", "[analysis][load]") {
+  // The same forces stored the other way round (b gets what a got): rod-rod contacts with the
+  // lower rod as a, wall contacts with the wall as a.
+  const double W = 4;
+  Packing p = test::stackedColumn(12, W, 1, 1);
+  const double m_g = rodArea(W);
+  addContact(p, 6, -1, Vec2(0.0, 6.5), Vec2(2.0, 0.3 * m_g));  // a wall helps to carry rod 6
+  addContact(p, 6, -1, Vec2(W, 6.5), Vec2(-1.0, 0.1 * m_g));
+  Packing swapped = p;
+  for (int c = 0; c < swapped.contactCount(); ++c) {
+    std::swap(swapped.a[c], swapped.b[c]);
+    swapped.fx[c] = -swapped.fx[c];
+    swapped.fy[c] = -swapped.fy[c];
+  }
+  const LoadProfile l = loadProfile(p, 1.0), m = loadProfile(swapped, 1.0);
+  REQUIRE(l.depth.size() == m.depth.size());
+  for (std::size_t k = 0; k < l.depth.size(); ++k) {
+    CHECK(l.vertical_stress[k] == m.vertical_stress[k]);
+    CHECK(l.wall_support[k] == m.wall_support[k]);
+  }
+  CHECK(l.wall_normal_stress == m.wall_normal_stress);
+  CHECK(l.wall_shear_stress == m.wall_shear_stress);
+  // The wall support above the lines below rod 6 is the 0.4 m g of those two contacts.
+  CHECK_THAT(l.wall_support.back(), WithinRel(0.4 * m_g / (W * W), 1e-12));
+}
+
+TEST_CASE("a cohesive wall contact that pulls counts as negative wall pressure", "[analysis][load]") {
+  const double W = 4;
+  Packing p = test::emptyPacking(W, 1, 1);
+  addRod(p, 2.0, 9.5, 0.0, 4.0);
+  addRod(p, 2.0, 0.5, 0.0, 4.0);
+  addContact(p, 0, -1, Vec2(0.0, 9.5), Vec2(-3.0, 0.0));  // the left wall pulls the rod (-x)
+  addContact(p, 0, -1, Vec2(W, 9.5), Vec2(3.0, 0.0));     // and so does the right one (+x)
+  const LoadProfile l = loadProfile(p, 2.0);
+  CHECK_THAT(l.wall_normal_stress[0], WithinRel(-6.0 / (2 * 2.0) / W, 1e-12));
+  // One pulling, one pushing: no net wall pressure.
+  p.fx[1] = -3.0;
+  CHECK_THAT(loadProfile(p, 2.0).wall_normal_stress[0], WithinAbs(0.0, 1e-15));
+  // Two walls joined by a contact is no packing.
+  addContact(p, -1, -1, Vec2(0, 0), Vec2(0, 0));
+  CHECK_THROWS_AS(loadProfile(p, 2.0), std::invalid_argument);
 }

@@ -75,19 +75,29 @@ def main():
         check(valid_png(os.path.join(tmp, "bare", "snapshots.png")),
               "make_all.py still draws the snapshot of an unanalysed run")
 
-        # The tables behind docs/results.md: one row per (d, Bo); the synthetic d = 2, Bo = 0 runs
-        # have the Janssen fit sigma_m = 1.9, h_s/W = 2.2 (both seeds) and a load at the deepest
-        # line x = 2 of 1.9 (1 - exp(-2 / 2.2)) = 1.134 against a weight of 1.2 (the walls carry 0.0546 of it).
+        # The tables behind docs/results.md: one row per (d, Bo, N) (the N = 80 run is its own
+        # row). The synthetic d = 2, Bo = 0, N = 40 runs have the Janssen fit sigma_m = 1.9,
+        # h_s/W = 2.2 (both seeds), a load at the deepest line x = 2 of 1.9 (1 - exp(-2 / 2.2)) =
+        # 1.134 against a weight of 1.2 (the walls carry 0.0546 of it), and walls with sigma_w = 0.3
+        # and tau_w = 0.03 everywhere: mu_w = 0.1; over the lower half (x > y_max / 2W = 0.06:
+        # every band but the first) K = 0.3 / (mean load there).
         rc, log = run([os.path.join(apps, "claims_table.py")] + runs)
         rows = [line for line in log.splitlines() if line.startswith("| ")]
-        check(rc == 0 and len(rows) == 4, f"claims_table.py prints a header and 3 rows: {log[-500:]}")
+        check(rc == 0 and len(rows) == 5, f"claims_table.py prints a header and 4 rows: {log[-500:]}")
         check(any(r.startswith("| 2 | 0 | 40 | 2 |") and r.endswith("| 1.9 ± 0 | 2.2 ± 0 | 2/2 |") for r in rows),
               "claims_table.py: the d = 2 fit is averaged over both seeds")
+        check(any(r.startswith("| 2 | 0 | 80 | 1 |") for r in rows), "claims_table.py: N = 80 is its own row")
         rc, log = run([os.path.join(apps, "janssen_table.py")] + runs)
         rows = [line for line in log.splitlines() if line.startswith("| ")]
-        check(rc == 0 and len(rows) == 4, f"janssen_table.py prints a header and 3 rows: {log[-500:]}")
-        check(any(r.startswith("| 2 | 0 | 40 | 2 |") and "| 1.13 ± 0 | 1.2 ± 0 | 0.0546 ± 0 | 1.9 ± 0 | 2.2 ± 0 | 2/2 |" in r
-                  for r in rows), f"janssen_table.py: the load at the deepest line and its fit: {rows}")
+        check(rc == 0 and len(rows) == 5, f"janssen_table.py prints a header and 4 rows: {log[-500:]}")
+        import numpy as np
+        lines = np.linspace(0.05, 2.0, 20)
+        bands = np.concatenate([lines - 0.025, [2.0125]])[1:]
+        K = 0.3 / np.mean(np.interp(bands, lines, 1.9 * (1 - np.exp(-lines / 2.2))))
+        expected = (f"| 1.13 ± 0 | 1.2 ± 0 | 0.0546 ± 0 | 1.9 ± 0 | 2.2 ± 0 | 2/2 | 0.3 ± 0 | {K:.3g} ± 0 | 0.1 ± 0 | "
+                    f"{1 / (2 * 0.1 * K):.3g} ± 0 |")
+        check(any(r.startswith("| 2 | 0 | 40 | 2 |") and r.endswith(expected) for r in rows),
+              f"janssen_table.py: load, fit, wall stress, K, mu_w and 1/(2 mu_w K): expected {expected} in {rows}")
         rc, log = run([os.path.join(apps, "janssen_table.py"), bare])
         check(rc != 0 and "rods analyze" in log, "janssen_table.py without /analysis fails")
 

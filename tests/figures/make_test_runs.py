@@ -4,7 +4,8 @@ for testing the figure scripts (apps/figures/).
 
 usage: /usr/bin/python3 tests/figures/make_test_runs.py OUT_DIR
 writes OUT_DIR/d2_bo0_s1.h5, d2_bo0_s2.h5 (two seeds), d5_bo1e4_s1.h5 (a Janssen fit that did not
-converge, NaN bins in Q) and no_analysis.h5 (a run not yet analysed)."""
+converge, NaN bins in Q), d5_bo0_s1.h5, d2_bo0_n80_s3.h5 (d = 2, Bo = 0 with N = 80) and
+no_analysis.h5 (a run not yet analysed)."""
 import os
 import sys
 
@@ -125,8 +126,8 @@ def write_run(path, d, bo, seed, rods=40, analysis=True, converged=True):
         a["load/rods_above"] = np.round(lines * rods / 2.0)
         bands = np.concatenate([lines - 0.025, [2.0125]])
         a["wall/depth"] = bands
-        a["wall/normal_stress"] = np.abs(rng.normal(0.3, 0.1, size=len(bands)))
-        a["wall/shear_stress"] = rng.normal(0.0, 0.1, size=len(bands))
+        a["wall/normal_stress"] = np.full(len(bands), 0.3)  # mobilised friction 0.1 exactly
+        a["wall/shear_stress"] = np.full(len(bands), 0.03)
         a.attrs["janssen_load_converged"] = np.int64(converged)
         a.attrs["janssen_load_points"] = np.int64(len(lines))
         for k, v in dict(janssen_load_sigma_m=sm, janssen_load_sigma_m_error=0.1, janssen_load_h_s=hs,
@@ -149,7 +150,8 @@ def make_runs(out_dir):
     runs = [write_run(j("d2_bo0_s1.h5"), 2, 0.0, 1),
             write_run(j("d2_bo0_s2.h5"), 2, 0.0, 2),
             write_run(j("d5_bo1e4_s1.h5"), 5, 1e4, 1, rods=50, converged=False),
-            write_run(j("d5_bo0_s1.h5"), 5, 0.0, 1, rods=50)]
+            write_run(j("d5_bo0_s1.h5"), 5, 0.0, 1, rods=50),
+            write_run(j("d2_bo0_n80_s3.h5"), 2, 0.0, 3, rods=80)]  # another N: another table row
     bare = write_run(j("no_analysis.h5"), 3, 1e3, 1, analysis=False)
     return runs, bare
 
