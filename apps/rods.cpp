@@ -30,7 +30,9 @@ int report(const rods::DepositionResult& r, const std::string& run) {
   std::printf("%d rods, %llu steps, %.3f s simulated in %.1f s wall (%.3g particle-steps/s on average)\n",
               r.inserted, static_cast<unsigned long long>(r.steps), r.sim_time, r.wall_seconds,
               double(r.steps) * r.inserted / 2 / std::max(r.wall_seconds, 1e-9));
-  std::printf("final KE/rod %.3e, bulk area fraction %.4f\n", r.kinetic_energy_per_particle, r.area_fraction);
+  std::printf("final KE/rod %.3e, bulk area fraction %.4f (rod centres in the bulk; rods analyze gives the exact "
+              "clipped-area value)\n",
+              r.kinetic_energy_per_particle, r.area_fraction);
   std::printf("wrote %s, %s%s%s; checkpoint %s\n", r.run_file.c_str(), r.xdmf_file.c_str(),
               r.picture_file.empty() ? "" : ", ", r.picture_file.c_str(), r.checkpoint_file.c_str());
   return 0;
