@@ -12,7 +12,6 @@ the share of principal stress directions within 30 degrees of vertical, 1/3 if i
 """
 import math
 import sys
-from collections import defaultdict
 
 sys.dont_write_bytecode = True
 import numpy as np  # noqa: E402
@@ -68,15 +67,10 @@ def main(argv):
     runs = common.table_runs(argv, __doc__)
     if isinstance(runs, int):
         return runs
-    groups = defaultdict(list)
-    for run in runs:
-        groups[(run.d, run.bo, int(run.attrs["rods"]))].append(measures(run))
     cols = ["d", "Bo", "N", "seeds", "bulk phi", "profile sd/mean", "f flat", "f standing",
             "f peak (deg from flat)", "Q first max", "Q max near r=d", "P(phi) vertical", "sigma_m", "h_s/W", "fits"]
-    print("| " + " | ".join(cols) + " |")
-    print("|" + "---|" * len(cols))
-    for (d, bo, n) in sorted(groups):  # runs of another N are another row
-        g = groups[(d, bo, n)]
+    common.print_table_header(cols)
+    for (d, bo, _), g in common.table_groups(runs, measures):
         row = [common.fmt_num(d), plain_bo(bo), str(g[0]["rods"]), str(len(g))]
         for key in ("phi", "profile_spread", "f_flat", "f_stand", "theta_peak", "q_first", "q_near_d",
                     "p_vertical", "sigma_m", "h_s"):

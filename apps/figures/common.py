@@ -152,6 +152,20 @@ def table_runs(argv, doc):
         return 1
 
 
+def table_groups(runs, measures):
+    """The table scripts' rows: [((d, Bo, N), [measures(run), ...])] sorted; runs of another N
+    are another row."""
+    groups = {}
+    for run in runs:
+        groups.setdefault((run.d, run.bo, int(run.attrs["rods"])), []).append(measures(run))
+    return sorted(groups.items())
+
+
+def print_table_header(cols):
+    print("| " + " | ".join(cols) + " |")
+    print("|" + "---|" * len(cols))
+
+
 def main(make, doc, need_analysis=True, need_final=False):
     """Standard entry point: parse arguments, load runs, call make(runs, out), report errors."""
     out, paths = parse_args(sys.argv, doc)

@@ -58,15 +58,10 @@ def main(argv):
         print(f"error: no /analysis/load in {', '.join(missing)}; rerun `rods analyze RUN --average stored` "
               "(or --average auto for analyses before rods 0.5.0)", file=sys.stderr)
         return 1
-    groups = {}
-    for run in runs:
-        groups.setdefault((run.d, run.bo, int(run.attrs["rods"])), []).append(measures(run))
     cols = ["d", "Bo", "N", "seeds", "depth y_max/W", "T/W deepest", "G/W deepest", "walls carry S/G",
             "load sigma_m", "load h_s/W", "fits", "sigma_w lower half", "K", "mu_w", "1/(2 mu_w K)"]
-    print("| " + " | ".join(cols) + " |")
-    print("|" + "---|" * len(cols))
-    for (d, bo, n) in sorted(groups):  # runs of another N are another row
-        g = groups[(d, bo, n)]
+    common.print_table_header(cols)
+    for (d, bo, _), g in common.table_groups(runs, measures):
         row = [common.fmt_num(d), plain_bo(bo), str(g[0]["rods"]), str(len(g))]
         for key in ("depth", "load", "weight", "wall_share", "sigma_m", "h_s"):
             row.append(mean_sd([m[key] for m in g]))

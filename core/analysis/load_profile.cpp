@@ -41,17 +41,12 @@ LoadProfile loadProfile(const Packing& p, double spacing) {
 
   std::vector<double> line_y(lines);
   for (int k = 0; k < lines; ++k) line_y[k] = r.y_top - (k + 1) * spacing;
-  // The lines fall with k, so "centre above line k" holds for k >= the first line below it.
-  auto firstLineBelow = [&](double y) {
-    const int k = static_cast<int>(std::floor((r.y_top - y) / spacing));  // lines 0..k-1 are above y
-    return std::clamp(k, 0, lines);
-  };
+  // The lines fall with k, so "centre above line k" holds for k >= the first line below it
+  // (a centre on a line is not above it).
   std::vector<int> first_below(p.rodCount());
   for (int i = 0; i < p.rodCount(); ++i) {
-    int k = firstLineBelow(p.y[i]);
-    while (k > 0 && line_y[k - 1] < p.y[i]) --k;      // guard the floor() at exact ties
-    while (k < lines && line_y[k] >= p.y[i]) ++k;
-    first_below[i] = k;
+    const auto below = std::partition_point(line_y.begin(), line_y.end(), [&](double l) { return l >= p.y[i]; });
+    first_below[i] = static_cast<int>(below - line_y.begin());
   }
 
   // Difference arrays over lines: an entry added at [from, to) covers lines from..to-1.
