@@ -3,13 +3,17 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <memory>
+#include <sstream>
 #include <map>
 #include <stdexcept>
 
 #include "checkpoint.hpp"
+#include "durable_file.hpp"
 #include "hash64.hpp"
 #include "hdf5_file.hpp"
+#include "run_file.hpp"
+#include "run_lock.hpp"
 #include "scene_config.hpp"
 #include "state_hash.hpp"
 
@@ -19,7 +23,26 @@ using analysis::Packing;
 
 namespace {
 
+// A foreign HDF5 file (or a checkpoint) is told apart from a run that did not finish.
+void requireRunFile(const h5::File& f, const std::string& path) {
+  std::string program;
+  try {
+    program = f.attributeText("/", "program");
+  } catch (const std::exception&) {
+  }
+  if (program == "rods") return;
+  bool checkpoint = false;
+  try {
+    checkpoint = f.attributeText("/", "format") == "rods-checkpoint";
+  } catch (const std::exception&) {
+  }
+  if (checkpoint)
+    throw ConfigError("'" + path + "' is a rods checkpoint, not a run file; analyse the run's run.h5 (its folder)");
+  throw ConfigError("'" + path + "' is not a rods run file (its root has no attribute program = \"rods\")");
+}
+
 const h5::File& requireFinal(const h5::File& f, const std::string& path) {
+  requireRunFile(f, path);
   if (!f.exists("/final"))
     throw std::runtime_error("run file '" + path + "' has no /final state (the run did not finish; rods resume it)");
   return f;
@@ -54,10 +77,13 @@ AveragingRequest parseAveraging(const std::string& text, int threads) {
     seconds = std::stod(text, &used);
   } catch (const std::exception&) {
   }
-  if (used != text.size() || !(seconds >= 0) || !std::isfinite(seconds))
+  if (used != text.size() || !(seconds >= 0) || !(seconds <= kMaxRequestedAveragingSeconds)) {
+    char bound[32];
+    std::snprintf(bound, sizeof bound, "%g", kMaxRequestedAveragingSeconds);
     throw ConfigError("averaging '" + text + "': allowed are \"auto\" (windows of 0.2 s, doubling until "
                       "the averaged network balances), \"stored\" (the averaged packing of an earlier "
-                      "analysis) or seconds >= 0 (0: no averaging)");
+                      "analysis) or seconds from 0 (no averaging) to " + bound + " (the longest window)");
+  }
   r.seconds = seconds;
   return r;
 }
@@ -132,11 +158,10 @@ Packing packingFromRunFile(const std::string& path) {
 
 namespace {
 
-// One CSV file: a header and columns of equal length.
+// One CSV file: a header and columns of equal length, replaced atomically.
 void writeCsv(const std::string& path, const std::vector<std::string>& names,
               const std::vector<std::vector<double>>& columns) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
+  std::ostringstream out;
   for (std::size_t k = 0; k < names.size(); ++k) out << (k ? "," : "") << names[k];
   out << "\n";
   out.precision(10);
@@ -144,6 +169,7 @@ void writeCsv(const std::string& path, const std::vector<std::string>& names,
     for (std::size_t k = 0; k < columns.size(); ++k) out << (k ? "," : "") << columns[k][r];
     out << "\n";
   }
+  writeFileAtomically(path, out.str());
 }
 
 template <class T>
@@ -159,7 +185,6 @@ const std::string kStoredPacking = "/averaged_packing";
 
 void writeStoredPacking(h5::File& f, const Packing& p, const AveragingReport& r, const std::string& final_hash) {
   const std::string& g = kStoredPacking;
-  if (f.exists(g)) f.remove(g);
   f.createGroup(g);
   f.setAttribute(g, "state_hash", final_hash);
   const auto attr = [&](const char* name, double v) { f.setAttribute(g, name, v); };
@@ -235,6 +260,17 @@ Packing readStoredPacking(const h5::File& f, const std::string& path, AveragingR
 
 AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisOptions& options,
                               const AveragingRequest& averaging) {
+  const std::string folder = parentFolder(path);
+  const RunLock lock(folder, "analyze");
+  {
+    std::unique_ptr<h5::File> f;
+    try {
+      f = std::make_unique<h5::File>(path, h5::File::ReadOnly);
+    } catch (const std::exception& e) {
+      throw ConfigError(std::string(e.what()) + "; rods analyze takes a run file (RUN/run.h5) or a run folder");
+    }
+    requireFinal(*f, path);
+  }
   AveragingReport report;
   Packing p;
   const bool averaged = averaging.stored || averaging.seconds > 0;
@@ -248,11 +284,22 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
                                                       kAveragingTolerance, averaging.threads, report,
                                                       averaging.on_window)
                             : averagedPacking(c.world, averaging.seconds, averaging.threads, report);
-    h5::File f(path, h5::File::ReadWrite);
-    setSceneUnits(f, p);
+    std::string final_hash;
+    {
+      const h5::File f(path, h5::File::ReadOnly);
+      setSceneUnits(f, p);
+      final_hash = f.attributeText("/final", "state_hash");
+    }
     analysis::validate(p);
-    writeStoredPacking(f, p, report, f.attributeText("/final", "state_hash"));
-    f.flush();
+    // Stored at once (minutes of simulation), before the analysis that may still fail.
+    const std::uint64_t bytes = 8 * (4 * std::uint64_t(p.rodCount()) + 5 * std::uint64_t(p.contactCount())) + 65536;
+    RunFile::rewriteGroups(path, {kStoredPacking}, bytes,
+                           [&](h5::File& f) { writeStoredPacking(f, p, report, final_hash); },
+                           [&](const h5::File& f) {
+                             if (f.length(kStoredPacking + "/x") != p.x.size() ||
+                                 f.length(kStoredPacking + "/contact_a") != p.a.size())
+                               throw std::runtime_error("the stored averaged packing did not read back whole");
+                           });
   } else {
     p = packingFromRunFile(path);
   }
@@ -278,15 +325,23 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
     field_at_profile.push_back(field_row.empty() ? NAN : field_row[best]);  // no RVE rows: NaN
   }
 
-  h5::File f(path, h5::File::ReadWrite);
-  if (f.exists("/analysis")) f.remove("/analysis");  // analysed again
+  double bond_number = 0, friction = 0;
+  std::int64_t seed = 0;
+  {
+    const h5::File f(path, h5::File::ReadOnly);
+    bond_number = f.attributeReal("/scene", "model.bond_number");
+    friction = f.attributeReal("/scene", "model.friction");
+    seed = f.attributeInt("/scene", "run.seed");
+  }
+  const std::uint64_t bytes = 8 * (12 * std::uint64_t(p.rodCount()) + 64 * std::uint64_t(r.q.r.size())) + 262144;
+  const auto write = [&](h5::File& f) {
   f.createGroup("/analysis");
   const auto attr = [&](const char* name, double v) { f.setAttribute("/analysis", name, v); };
   attr("aspect_ratio", r.mean_aspect_ratio);
-  attr("bond_number", f.attributeReal("/scene", "model.bond_number"));
-  attr("friction", f.attributeReal("/scene", "model.friction"));
+  attr("bond_number", bond_number);
+  attr("friction", friction);
   f.setAttribute("/analysis", "rods", static_cast<std::int64_t>(p.rodCount()));
-  f.setAttribute("/analysis", "seed", f.attributeInt("/scene", "run.seed"));
+  f.setAttribute("/analysis", "seed", seed);
   attr("y_max", r.y_max);
   attr("box_width", p.box_width);
   attr("bulk_fraction", r.bulk_fraction);
@@ -351,11 +406,17 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   f.write("/analysis/particle_stress/major", major);
   f.write("/analysis/particle_stress/minor", minor);
   f.write("/analysis/particle_stress/phi", phi);
-  f.flush();
+  };
+  // The previous analysis (or none) stays until this one is complete and checked.
+  RunFile::rewriteGroups(path, {"/analysis"}, bytes, write, [&](const h5::File& f) {
+    if (f.attributeInt("/analysis", "rods") != p.rodCount() ||
+        f.length("/analysis/particle_stress/phi") != r.particle_stress.sigma.size())
+      throw std::runtime_error("the new /analysis did not read back whole");
+  });
 
   AnalyzeSummary s;
   s.aspect_ratio = r.mean_aspect_ratio;
-  s.bond_number = f.attributeReal("/scene", "model.bond_number");
+  s.bond_number = bond_number;
   s.rods = p.rodCount();
   s.bulk_fraction = r.bulk_fraction;
   s.janssen = r.janssen;

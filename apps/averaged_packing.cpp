@@ -4,10 +4,12 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "feature_key.hpp"
 #include "graph_stepper.hpp"
+#include "stop_signals.hpp"
 
 namespace rods {
 
@@ -123,6 +125,9 @@ analysis::Packing averagedPacking(World& w, double seconds, int threads, Averagi
   std::vector<ContactSum> sums, fresh;
   double w_total = 0;
   for (std::uint64_t k = 0; k < steps; ++k) {
+    if ((k & 255) == 0 && stopRequested())
+      throw Interrupted(stopRequested(), "averaging interrupted at step " + std::to_string(k) + " of " +
+                                             std::to_string(steps) + "; nothing was written");
     stepper.step();
     stepper.syncWorld();
     // Hann weights: the average of a slow oscillation over the window falls as 1/(f T)^2.

@@ -25,6 +25,8 @@ namespace rods {
 inline constexpr double kDefaultAveragingSeconds = 0.2;
 inline constexpr double kAveragingTolerance = 0.05;  // median |sum F + m g| / m g
 inline constexpr double kMaxAveragingWindow = 1.6;   // seconds: at most 0.2 + 0.4 + ... + 1.6 = 3 s
+// The longest window one may ask for (20 million steps at dt = 5e-6: hours for a paper pile).
+inline constexpr double kMaxRequestedAveragingSeconds = 100.0;
 
 struct AveragingReport {
   double seconds = 0;               // the window actually averaged
@@ -46,7 +48,7 @@ struct AveragingReport {
 // averages: rod positions and angles, contact points and contact forces (a contact absent at a
 // step counts as zero force there). Rods are in the run file's order (mobile particles by dense
 // index at the start), walls are -1. Deterministic: the same state gives the same averages.
-// w is advanced to the window's end.
+// w is advanced to the window's end. A stop signal (stop_signals.hpp) throws Interrupted.
 analysis::Packing averagedPacking(World& w, double seconds, int threads, AveragingReport& report);
 
 // Called after each window of the automatic mode with its number (1, 2, ...) and its report:

@@ -25,6 +25,7 @@
 #include "analyze_run.hpp"
 #include "checkpoint.hpp"
 #include "hdf5_file.hpp"
+#include "run_lock.hpp"
 #include "scene_config.hpp"
 #include "toml_parse.hpp"
 
@@ -252,7 +253,7 @@ Campaign parseCampaign(const std::string& text, const std::string& src) {
                         "before its stress analysis; 0: none)");
     c.average = "auto";
   } else if (n) {
-    c.average = tomlReal(realKey(*ct, "average_seconds", 0.0, 0.0, 1e6, src,
+    c.average = tomlReal(realKey(*ct, "average_seconds", 0.0, 0.0, kMaxRequestedAveragingSeconds, src,
                                  "\"auto\" or seconds of time averaging of each final state before its "
                                  "stress analysis; 0: none"));
   }
@@ -372,7 +373,8 @@ std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods,
           r.simulate = {rods, "deposit"};
           for (const std::string& a : gridSets(d, bo, seed)) r.simulate.insert(r.simulate.end(), {"--set", a});
           for (const std::string& a : c.scene_sets) r.simulate.insert(r.simulate.end(), {"--set", a});
-          r.simulate.insert(r.simulate.end(), {"--out", r.dir, "--threads", threads, "--quiet"});
+          // Nothing usable is there (at most a run file killed before its first checkpoint).
+          r.simulate.insert(r.simulate.end(), {"--out", r.dir, "--threads", threads, "--quiet", "--overwrite"});
         } else if (r.state == RunState::Resume) {
           // The campaign's output, stop and checkpoint keys apply to the rest of the run too.
           r.simulate = {rods, "resume", r.dir};
@@ -711,13 +713,15 @@ int makeFigures(const Campaign& c, const std::vector<std::string>& run_files, co
 
 int runCampaign(const std::string& campaign_toml, const std::string& rods, const CampaignOptions& o) {
   const Campaign c = loadCampaign(campaign_toml);
-  std::vector<PlannedRun> plan = planCampaign(c, rods, o.reanalyze);
   if (o.dry_run) {
-    printPlan(c, plan);
+    printPlan(c, planCampaign(c, rods, o.reanalyze));
     return 0;
   }
   const Clock::time_point t0 = Clock::now();
   fs::create_directories(c.out);
+  // One campaign per folder; each run's child locks its own run folder as well.
+  const RunLock lock(c.out, "campaign");
+  std::vector<PlannedRun> plan = planCampaign(c, rods, o.reanalyze);  // read under the lock
 
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < plan.size(); ++i)

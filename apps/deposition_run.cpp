@@ -1,9 +1,8 @@
 #include "deposition_run.hpp"
 
-#include <signal.h>
 #include <unistd.h>
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,8 +16,12 @@
 #include "feeder.hpp"
 #include "graph_stepper.hpp"
 #include "hash64.hpp"
+#include "hdf5_file.hpp"
+#include "state_hash.hpp"
 #include "packing_svg.hpp"
 #include "run_file.hpp"
+#include "run_lock.hpp"
+#include "stop_signals.hpp"
 #include "xdmf_writer.hpp"
 
 namespace rods {
@@ -134,32 +137,6 @@ double bulkAreaFraction(const World& w, double box_width) {
 
 namespace {
 
-std::atomic<int> received_signal{0};
-extern "C" void onStopSignal(int sig) { received_signal.store(sig, std::memory_order_relaxed); }
-
-// SIGINT and SIGTERM ask the run to stop at the next step boundary (checkpoint, then return); a
-// second one gets the default action, which is safe since checkpoints are renamed into place.
-class StopSignals {
- public:
-  StopSignals() {
-    received_signal.store(0);
-    struct sigaction sa {};
-    sa.sa_handler = onStopSignal;
-    sigemptyset(&sa.sa_mask);
-    sa.sa_flags = SA_RESETHAND;
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  int received() const { return received_signal.load(std::memory_order_relaxed); }
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
-
 std::string newRunId() {
   std::random_device rd;
   Hash64 h;
@@ -254,6 +231,36 @@ std::string deepestContact(World& w, GraphStepper& stepper, double limit) {
   return s;
 }
 
+// The relaxation's end in this state under these settings (empty: not yet), judged on the
+// progress of the last series row: the kinetic-energy rule or the relaxation cap.
+std::string relaxationStop(const SceneConfig& scene, const RunProgress& pr, const World& w) {
+  if (pr.feed_end_time < 0) return {};
+  const double orders = scene.real("stop.ke_orders"), relax_cap = scene.real("stop.max_relax_time");
+  char why[160];
+  if (pr.ke_ref > 0 && pr.ke < pr.ke_ref * std::pow(10.0, -orders)) {
+    std::snprintf(why, sizeof why, "kinetic energy fell %g decades below its peak after the last insertion", orders);
+    return why;
+  }
+  if (w.time - pr.feed_end_time >= relax_cap) {
+    std::snprintf(why, sizeof why, "relaxation time cap of %g s reached (KE fell %.2f of %g decades)", relax_cap,
+                  pr.ke_ref > 0 && pr.ke > 0 ? std::log10(pr.ke_ref / pr.ke) : 0.0, orders);
+    return why;
+  }
+  return {};
+}
+
+std::string stepLimitStop(const SceneConfig& scene, const World& w) {
+  const auto max_steps = static_cast<std::uint64_t>(scene.integer("stop.max_steps"));
+  if (max_steps > 0 && w.step >= max_steps) return "step limit stop.max_steps = " + std::to_string(max_steps) + " reached";
+  return {};
+}
+
+// Why a run in this state stops under these settings (empty: it goes on).
+std::string stopReasonAt(const SceneConfig& scene, const RunProgress& pr, const World& w) {
+  const std::string r = relaxationStop(scene, pr, w);
+  return r.empty() ? stepLimitStop(scene, w) : r;
+}
+
 // The deposition loop, from a fresh start or a checkpoint.
 DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& opt, bool fresh) {
   World& w = s.world;
@@ -279,8 +286,6 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   const std::uint64_t snapshot_every = steps_of(scene.real("output.snapshot_interval"));
   const double progress_every = scene.real("output.progress_interval");
   const double orders = scene.real("stop.ke_orders");
-  const double relax_cap = scene.real("stop.max_relax_time");
-  const auto max_steps = static_cast<std::uint64_t>(scene.integer("stop.max_steps"));
   const auto checkpoint_steps = static_cast<std::uint64_t>(scene.integer("checkpoint.every_steps"));
   const double checkpoint_wall = 60.0 * scene.real("checkpoint.every_minutes");
   const int keep = static_cast<int>(scene.integer("checkpoint.keep"));
@@ -331,7 +336,8 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
     return RunUnstable(msg);
   };
 
-  std::string stop;
+  // A resumed run may already be at its (raised or unchanged) step limit: no step is taken.
+  std::string stop = stepLimitStop(scene, w);
   if (fresh) out.writeSnapshot(w);
   keepGood();
   const StopSignals signals;
@@ -372,21 +378,12 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
       out.appendSeries(row);
       if (pr.feed_end_time >= 0) {
         pr.ke_ref = std::max(pr.ke_ref, pr.ke);  // the peak after the last insertion (late rods still fall)
-        char why[160];
-        if (pr.ke_ref > 0 && pr.ke < pr.ke_ref * std::pow(10.0, -orders)) {
-          std::snprintf(why, sizeof why, "kinetic energy fell %g decades below its peak after the last insertion", orders);
-          stop = why;
-        } else if (w.time - pr.feed_end_time >= relax_cap) {
-          std::snprintf(why, sizeof why, "relaxation time cap of %g s reached (KE fell %.2f of %g decades)", relax_cap,
-                        pr.ke_ref > 0 && pr.ke > 0 ? std::log10(pr.ke_ref / pr.ke) : 0.0, orders);
-          stop = why;
-        }
+        stop = relaxationStop(scene, pr, w);  // the step limit is judged below, at every step
       }
     }
     if (w.step % snapshot_every == 0) out.writeSnapshot(w);
     if (w.step % series_every == 0) keepGood();
-    if (max_steps > 0 && w.step >= max_steps && stop.empty())
-      stop = "step limit stop.max_steps = " + std::to_string(max_steps) + " reached";
+    if (stop.empty()) stop = stepLimitStop(scene, w);
     if (checkpoint_steps > 0 && w.step % checkpoint_steps == 0 && stop.empty()) checkpoint();
 
     if ((w.step & 255) == 0) {
@@ -422,6 +419,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
     out.writeFinal(w, stop, wall_now());
   }
   checkpoint();  // the end, or the interruption
+  out.close();
   if (res.signal == 0) finishOutputs(s, out, res);
   else res.picture_file.clear();
   res.wall_seconds = wall_now();
@@ -432,6 +430,39 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   res.kinetic_energy_per_particle = pr.ke;
   res.area_fraction = bulkAreaFraction(w, boxWidth(scene));
   return res;
+}
+
+// What of a run a folder holds (run file, checkpoints, derived outputs), for the refusal to
+// replace it and for --overwrite.
+std::vector<std::filesystem::path> runFilesIn(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> found;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("run.h5", 0) == 0 || n == "run.xmf" || n == "packing.svg" || n == "checkpoints" || n == "analysis")
+      found.push_back(e.path());
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+void clearForNewRun(const std::string& dir, bool overwrite) {
+  namespace fs = std::filesystem;
+  const std::vector<fs::path> old = runFilesIn(dir);
+  if (old.empty()) return;
+  if (!overwrite) {
+    std::string names;
+    for (const fs::path& p : old) names += (names.empty() ? "" : ", ") + p.filename().string();
+    throw ConfigError("output folder '" + dir + "' already holds a run (" + names + "); rods deposit does not "
+                      "replace it. Continue it with: rods resume " + dir + "; or choose another --out; or pass "
+                      "--overwrite to delete that run first");
+  }
+  for (const fs::path& p : old) {
+    std::error_code ec;
+    fs::remove_all(p, ec);
+    if (ec) throw std::runtime_error("--overwrite: cannot remove " + p.string() + ": " + ec.message());
+  }
 }
 
 std::string joined(const std::vector<std::string>& items, const std::string& sep) {
@@ -455,6 +486,8 @@ DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions
     throw ConfigError(m);
   }
   prepareOutputDir(opt.out_dir);
+  const RunLock lock(opt.out_dir, "deposit");
+  clearForNewRun(opt.out_dir, opt.overwrite);
   World w = worldForScene(scene);
   Session s{scene, w, feederFor(scene, w), RunProgress{}, opt.out_dir};
   s.progress.run_id = newRunId();
@@ -482,11 +515,14 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
   } else {
     throw ConfigError("resume: '" + path + "' is neither a run folder nor a checkpoint file");
   }
+  const RunLock lock(run_dir, "resume");
   const std::string run_path = run_dir + "/run.h5";
-  std::string run_id, run_problem, run_version;
+  std::string run_id, run_problem, run_version, final_hash;
   try {
-    run_id = RunFile::runIdOf(run_path);
-    run_version = h5::File(run_path, h5::File::ReadOnly).attributeText("/", "version");
+    const h5::File f(run_path, h5::File::ReadOnly);
+    run_id = f.attributeText("/", "run_id");
+    run_version = f.attributeText("/", "version");
+    if (f.exists("/final")) final_hash = f.attributeText("/final", "state_hash");
   } catch (const std::exception& e) {
     run_problem = e.what();
   }
@@ -522,21 +558,45 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
   if (!diff.empty())
     throw ConfigError("resume: physics settings cannot change on resume (only output.*, stop.*, checkpoint.* and "
                       "run.threads may): " + joined(diff, "; "));
+  const auto max_steps = static_cast<std::uint64_t>(scene.integer("stop.max_steps"));
+  if (max_steps > 0 && max_steps < ck->world.step)
+    throw ConfigError("resume: stop.max_steps = " + std::to_string(max_steps) + " is below the step the run has "
+                      "reached, " + std::to_string(ck->world.step) + " (" + used + "); a run cannot be cut back. "
+                      "Use a larger value or 0 (no limit)");
+
+  // A finished run (its final state is this checkpoint's) continues only if a stop setting now
+  // lets it; otherwise nothing is touched.
+  if (!final_hash.empty() && final_hash == hex64(stateHash(ck->world))) {
+    const std::string why = stopReasonAt(scene, ck->progress, ck->world);
+    if (!why.empty()) {
+      DepositionResult res;
+      res.already_finished = true;
+      res.stop_reason = why;
+      res.checkpoint_file = used;
+      res.steps = ck->world.step;
+      res.sim_time = ck->world.time;
+      res.inserted = ck->progress.feeder_inserted;
+      res.run_file = run_path;
+      return res;
+    }
+  }
 
   Session s{scene, std::move(ck->world), Feeder(FeedSpec{}, 0), ck->progress, run_dir};
   s.feeder = feederFor(scene, s.world);
   s.feeder.restore(s.progress.feeder_inserted, s.progress.feeder_random);
   std::unique_ptr<RunFile> out;
   if (run_problem.empty()) {
+    // A file that cannot be read is set aside below; a copy that cannot be written (a full disk)
+    // stops the resume with the old file untouched.
     try {
       const std::string lost = RunFile::rebuildForResume(run_path, s.progress.series_rows, s.progress.snapshots);
       if (!lost.empty())
         std::fprintf(stderr, "rods: warning: %s was damaged by the interruption; not recovered: %s (the old file is "
                      "kept as %s.damaged)\n", run_path.c_str(), lost.c_str(), run_path.c_str());
-      out = std::make_unique<RunFile>(run_path, scene);
-    } catch (const std::exception& e) {
+    } catch (const RunFileUnreadable& e) {
       run_problem = e.what();
     }
+    if (run_problem.empty()) out = std::make_unique<RunFile>(run_path, scene);
   }
   if (!out) {
     // The simulation state is safe in the checkpoint; the damaged file keeps what it holds.

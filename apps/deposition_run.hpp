@@ -19,6 +19,7 @@ struct DepositionOptions {
   int threads = -1;          // < 0: the scene's run.threads
   bool quiet = false;        // no progress lines
   bool allow_unsafe_dt = false;  // run even if integration.dt exceeds the safe time step
+  bool overwrite = false;    // deposit: delete a run the output folder holds (else refuse)
 };
 
 // A run stopped by a guard (non-finite state, too deep an overlap, energy rising without input);
@@ -29,6 +30,7 @@ struct RunUnstable : std::runtime_error {
 
 struct DepositionResult {
   std::string stop_reason;
+  bool already_finished = false;  // resume of a finished run that its settings keep finished: nothing done
   int signal = 0;              // SIGINT or SIGTERM when interrupted (0: ran to its stop)
   std::string checkpoint_file; // the last checkpoint written (resume from it)
   std::uint64_t steps = 0;
@@ -45,8 +47,9 @@ World worldForScene(const SceneConfig& scene);
 // The time step the scene affords (core/stability.hpp) from its rods, feed and box.
 TimeStepAdvice timeStepAdvice(const SceneConfig& scene);
 
-// Runs a deposition; throws ConfigError for a bad output folder or an unsafe time step (unless
-// allowed) before any work, RunUnstable when a guard stops it. Checkpoints go
+// Runs a deposition; throws ConfigError for a bad output folder, one that holds a run (unless
+// options.overwrite), one that another process holds (FolderBusy), or an unsafe time step
+// (unless allowed) before any work, RunUnstable when a guard stops it. Checkpoints go
 // to OUT/checkpoints (periodically, on SIGINT/SIGTERM, at the end); a signal stops the run
 // cleanly with result.signal set.
 DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions& options);
@@ -54,7 +57,9 @@ DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions
 // Continues a run from a run folder (its newest good checkpoint; bad ones are reported and
 // skipped) or from one checkpoint file, appending to the run's file. `sets` may change output,
 // stop and checkpoint settings and run.threads; a physics key throws ConfigError listing what
-// differs. options.out_dir is ignored (the run's folder is used).
+// differs, and so does a stop.max_steps below the step reached. A finished run whose stop rule
+// still holds under the new settings is left as it is (result.already_finished). Holds the run
+// folder's lock (FolderBusy if another process has it). options.out_dir is ignored.
 DepositionResult resumeDeposition(const std::string& run_dir_or_checkpoint,
                                   const std::vector<std::string>& sets, const DepositionOptions& options);
 

@@ -4,9 +4,13 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "analyze_run.hpp"
 #include "campaign.hpp"
@@ -15,11 +19,19 @@
 #include "hdf5_file.hpp"
 #include "run_file.hpp"
 #include "scene_config.hpp"
+#include "stop_signals.hpp"
 
 namespace {
 
 // Prints the outcome; an interrupted run exits with 128 + the signal, as shells expect.
 int report(const rods::DepositionResult& r, const std::string& run) {
+  if (r.already_finished) {
+    std::printf("%s is finished (step %llu, t = %.4f s, %d rods): %s; nothing was changed. To continue it, raise "
+                "the stop setting that ended it (for example --set stop.max_relax_time=..., stop.ke_orders=... or "
+                "stop.max_steps=...)\n",
+                run.c_str(), static_cast<unsigned long long>(r.steps), r.sim_time, r.inserted, r.stop_reason.c_str());
+    return 0;
+  }
   if (r.signal) {
     std::printf("interrupted (signal %d) at step %llu, t = %.4f s: checkpoint %s\n"
                 "continue with: rods resume %s\n",
@@ -38,13 +50,23 @@ int report(const rods::DepositionResult& r, const std::string& run) {
   return 0;
 }
 
-int deposit(const std::string& scene_path, const std::vector<std::string>& sets, int threads,
-            const std::string& out, bool quiet, const std::string& dt, bool allow_unsafe_dt) {
-  rods::SceneConfig scene = scene_path.empty() ? rods::SceneConfig() : rods::SceneConfig::fromFile(scene_path);
+int deposit(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets, int threads,
+            const std::string& out, bool quiet, const std::string& dt, bool allow_unsafe_dt, bool overwrite) {
+  rods::SceneConfig scene = scene_path ? rods::SceneConfig::fromFile(*scene_path) : rods::SceneConfig();
   for (const std::string& s : sets) scene.set(s);
   const rods::TimeStepAdvice advice = rods::timeStepAdvice(scene);
   if (dt == "auto") {
     char a[64];
+    if (!(advice.auto_dt >= 1e-12) || !std::isfinite(advice.auto_dt)) {
+      char m[512];
+      std::snprintf(m, sizeof m,
+                    "--dt auto: this scene's safe time step is %.3g s (%s), too small to run; the fastest impact "
+                    "comes from feed.max_speed = %g and the fall from the feed height (feed.drop_height, "
+                    "feed.insert_height), the stiffest contact from model.k_n = %g and model.bond_number = %g",
+                    advice.safe_dt, advice.summary().c_str(), scene.real("feed.max_speed"), scene.real("model.k_n"),
+                    scene.real("model.bond_number"));
+      throw rods::ConfigError(m);
+    }
     std::snprintf(a, sizeof a, "integration.dt=%.17g", advice.auto_dt);
     scene.set(a);
   } else if (!dt.empty()) {
@@ -55,6 +77,7 @@ int deposit(const std::string& scene_path, const std::vector<std::string>& sets,
   o.threads = threads;
   o.quiet = quiet;
   o.allow_unsafe_dt = allow_unsafe_dt;
+  o.overwrite = overwrite;
   std::printf("rods %s: deposit %d rods, d = %g, Bo = %g, mu = %g, dt = %g, feed %s at %g rods/s -> %s\n",
               rods::kRodsVersion, static_cast<int>(scene.integer("particles.count")),
               scene.real("particles.aspect_ratio"), scene.real("model.bond_number"),
@@ -92,6 +115,7 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
                 rods::kAveragingTolerance, wall);
     std::fflush(stdout);
   };
+  const rods::StopSignals signals;  // the averaging stops at once on SIGINT/SIGTERM, nothing written
   for (const std::string& given : paths) {
     const std::string path = std::filesystem::is_directory(given) ? given + "/run.h5" : given;
     if (request.seconds > 0) {
@@ -117,8 +141,40 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
   return 0;
 }
 
+// A checkpoint file: what it holds and how to continue from it.
+int checkpointInfo(const rods::h5::File& f, const std::string& path) {
+  std::printf("%s: rods checkpoint (format %lld) written by rods %s, run id %s\n", path.c_str(),
+              static_cast<long long>(f.attributeInt("/", "format_version")), f.attributeText("/", "rods_version").c_str(),
+              f.attributeText("/", "run_id").c_str());
+  std::printf("step %lld, t = %g s, %lld particles (walls included), %lld feature contacts, state hash %s\n",
+              static_cast<long long>(f.attributeInt("/", "step")), f.attributeReal("/", "time"),
+              static_cast<long long>(f.attributeInt("/", "particles")),
+              static_cast<long long>(f.attributeInt("/", "contacts")), f.attributeText("/", "state_hash").c_str());
+  std::printf("continue from it with: rods resume %s\nscene:\n%s", path.c_str(),
+              f.attributeText("/", "scene_toml").c_str());
+  return 0;
+}
+
 int info(const std::string& path) {
-  rods::h5::File f(path, rods::h5::File::ReadOnly);
+  if (!std::filesystem::is_regular_file(path))
+    throw rods::ConfigError("rods info: '" + path + "' is not a file (give a run file, RUN/run.h5, or a checkpoint)");
+  std::unique_ptr<rods::h5::File> file;
+  try {
+    file = std::make_unique<rods::h5::File>(path, rods::h5::File::ReadOnly);
+  } catch (const std::exception& e) {
+    throw rods::ConfigError(std::string("rods info: ") + e.what());
+  }
+  const rods::h5::File& f = *file;
+  const auto textOr = [&](const char* name) {
+    try {
+      return f.attributeText("/", name);
+    } catch (const std::exception&) {
+      return std::string();
+    }
+  };
+  if (textOr("format") == "rods-checkpoint") return checkpointInfo(f, path);
+  if (textOr("program") != "rods")
+    throw rods::ConfigError("rods info: '" + path + "' is an HDF5 file but not a rods run file or checkpoint");
   std::printf("%s: %s %s, created %s\n", path.c_str(), f.attributeText("/", "program").c_str(),
               f.attributeText("/", "version").c_str(), f.attributeText("/", "created").c_str());
   const auto snaps = f.exists("/snapshots") ? f.children("/snapshots") : std::vector<std::string>{};
@@ -145,6 +201,30 @@ int info(const std::string& path) {
   return 0;
 }
 
+// Runs a command and maps its failure to the exit status: 2 bad input or a busy folder, 3 no
+// usable checkpoint, 4 a guard stopped the run, 128 + signal interrupted, 1 anything else.
+template <class Command>
+int run(const Command& command) {
+  try {
+    return command();
+  } catch (const rods::Interrupted& e) {
+    std::cerr << "rods: interrupted (signal " << e.signal << "): " << e.what() << "\n";
+    return 128 + e.signal;
+  } catch (const rods::RunUnstable& e) {
+    std::cerr << "rods: error: " << e.what() << "\n";
+    return 4;
+  } catch (const rods::CheckpointError& e) {
+    std::cerr << "rods: error: " << e.what() << "\n";
+    return 3;
+  } catch (const rods::ConfigError& e) {
+    std::cerr << "rods: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rods: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -152,6 +232,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string scene_path, out = "out";
+  bool overwrite = false;
   std::vector<std::string> sets;
   int threads = -1;
   bool print_defaults = false, quiet = false, allow_unsafe_dt = false;
@@ -166,6 +247,7 @@ int main(int argc, char** argv) {
   dep->add_flag("--quiet", quiet, "no progress lines");
   dep->add_option("--dt", dt, "time step in s, or 'auto': the safe step of this scene rounded down to 1, 2 or 5 x 10^k");
   dep->add_flag("--allow-unsafe-dt", allow_unsafe_dt, "run even if the time step is above the safe one");
+  dep->add_flag("--overwrite", overwrite, "delete the run the output folder holds first (otherwise deposit refuses)");
 
   std::string resume_path;
   std::vector<std::string> resume_sets;
@@ -206,14 +288,21 @@ int main(int argc, char** argv) {
   CLI::App* inf = app.add_subcommand("info", "summarise a run file");
   inf->add_option("file", info_path, "run file (HDF5)")->required();
 
-  CLI11_PARSE(app, argc, argv);
   try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints the help or the error
+    return code == 0 ? 0 : 2;      // every usage error: 2, like a bad scene
+  }
+  const int code = run([&] {
     if (*dep) {
       if (print_defaults) {
         std::fputs(rods::annotatedDefaults().c_str(), stdout);
         return 0;
       }
-      return deposit(scene_path, sets, threads, out, quiet, dt, allow_unsafe_dt);
+      std::optional<std::string> scene;
+      if (dep->count("scene")) scene = scene_path;
+      return deposit(scene, sets, threads, out, quiet, dt, allow_unsafe_dt, overwrite);
     }
     if (*res) return resume(resume_path, resume_sets, resume_threads, resume_quiet);
     if (*ana) return analyze(analyze_paths, analyze_average, analyze_threads);
@@ -221,18 +310,14 @@ int main(int argc, char** argv) {
       return rods::runCampaign(campaign_path, std::filesystem::canonical("/proc/self/exe").string(),
                                {campaign_quiet, campaign_dry, campaign_reanalyze});
     if (*inf) return info(info_path);
-  } catch (const rods::RunUnstable& e) {
-    std::cerr << "rods: error: " << e.what() << "\n";
-    return 4;
-  } catch (const rods::CheckpointError& e) {
-    std::cerr << "rods: error: " << e.what() << "\n";
-    return 3;
-  } catch (const rods::ConfigError& e) {
-    std::cerr << "rods: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "rods: error: " << e.what() << "\n";
-    return 1;
+    return 0;
+  });
+  if (rods::h5::writeFailed()) {
+    // HDF5's shutdown at exit would flush the half-written files again and may crash: the data
+    // that matters is in the last good checkpoint and the files replaced only when complete.
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(code == 0 ? 1 : code);
   }
-  return 0;
+  return code;
 }

@@ -1,7 +1,5 @@
 #include "checkpoint.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cereal/archives/portable_binary.hpp>
@@ -12,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "durable_file.hpp"
 #include "hash64.hpp"
 #include "hdf5_file.hpp"
 #include "run_file.hpp"
@@ -64,14 +63,6 @@ void splitColumns(const std::vector<double>& v, std::size_t n, GearColumns& c) {
   for (int k = 0; k < kGearOrder; ++k) c[k].assign(v.begin() + k * n, v.begin() + (k + 1) * n);
 }
 
-void fsyncPath(const std::string& path, int flags) {
-  const int fd = ::open(path.c_str(), flags);
-  if (fd < 0) throw CheckpointError("checkpoint '" + path + "': cannot open for fsync");
-  const int rc = ::fsync(fd);
-  ::close(fd);
-  if (rc != 0) throw CheckpointError("checkpoint '" + path + "': fsync failed");
-}
-
 std::uint64_t stepOfName(const std::filesystem::path& p) {
   const std::string s = p.filename().string();  // step_<digits>.h5
   return std::strtoull(s.c_str() + 5, nullptr, 10);
@@ -79,9 +70,40 @@ std::uint64_t stepOfName(const std::filesystem::path& p) {
 
 }  // namespace
 
+namespace {
+void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgress& progress,
+                         const std::string& scene_toml);
+}  // namespace
+
+std::uint64_t checkpointBytes(const World& w) {
+  const std::uint64_t per_particle = 4 + 4 + 3 * 8 + 3 * kGearOrder * 8 + 2 + 4;
+  const std::uint64_t per_contact = 8 + 4 + 4 + kContactValues * 8;
+  return 65536 + per_particle * std::uint64_t(w.particles.size()) + per_contact * w.contacts.size();
+}
+
 void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
                      const std::string& scene_toml) {
   const std::string tmp = path + ".tmp";
+  try {
+    requireRoom(parentFolder(path), checkpointBytes(w), "checkpoint '" + path + "'");
+    writeCheckpointFile(tmp, w, progress, scene_toml);
+    // Read it back: only a checkpoint that loads and passes its checksum replaces anything.
+    const Checkpoint back = readCheckpoint(tmp);
+    if (back.world.step != w.step || back.world.particles.size() != w.particles.size())
+      throw CheckpointError("checkpoint '" + tmp + "': read back a different state");
+    replaceWith(tmp, path);
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw CheckpointError("checkpoint '" + path + "' could not be written (" + e.what() +
+                          "); the earlier checkpoints are kept");
+  }
+}
+
+namespace {
+
+void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgress& progress,
+                         const std::string& scene_toml) {
   const ParticleStore& p = w.particles;
   Hash64 hash;
   {
@@ -136,12 +158,11 @@ void writeCheckpoint(const std::string& path, const World& w, const RunProgress&
     // For the crash tests only: hold the half-written file open so that a kill lands mid-write.
     if (const char* stall = std::getenv("RODS_CHECKPOINT_STALL_SECONDS"))
       std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(stall)));
+    f.close();
   }
-  fsyncPath(tmp, O_RDONLY);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw CheckpointError("checkpoint '" + path + "': cannot rename " + tmp + " into place");
-  fsyncPath(std::filesystem::path(path).parent_path().string(), O_RDONLY | O_DIRECTORY);
 }
+
+}  // namespace
 
 Checkpoint readCheckpoint(const std::string& path) {
   const auto fail = [&](const std::string& problem) -> CheckpointError {

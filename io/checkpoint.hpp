@@ -41,9 +41,13 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// `w.contacts` must be current (GraphStepper::syncWorld).
+// `w.contacts` must be current (GraphStepper::syncWorld). Checks the room first, writes PATH.tmp,
+// reads it back (checksum), fsyncs and renames it into place; throws CheckpointError (with
+// nothing replaced) when any step fails.
 void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
                      const std::string& scene_toml);
+// About how many bytes the checkpoint of w takes.
+std::uint64_t checkpointBytes(const World& w);
 // Reads and verifies format, version and checksum; throws CheckpointError.
 Checkpoint readCheckpoint(const std::string& path);
 

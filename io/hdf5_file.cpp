@@ -1,6 +1,8 @@
 #include "hdf5_file.hpp"
 
+#include <atomic>
 #include <stdexcept>
+#include <vector>
 
 namespace rods::h5 {
 
@@ -18,6 +20,12 @@ void Handle::reset() {
   if (id_ >= 0 && close_) close_(id_);
   id_ = -1;
 }
+
+namespace {
+std::atomic<bool> write_failed{false};
+}  // namespace
+
+bool writeFailed() { return write_failed.load(); }
 
 namespace {
 // HDF5 prints its error stack to stderr by default; we report errors ourselves.
@@ -39,8 +47,23 @@ void File::fail(const std::string& what, const std::string& object) const {
   throw std::runtime_error("HDF5 file '" + path_ + "': " + what + (object.empty() ? "" : " '" + object + "'"));
 }
 
+void File::failWrite(const std::string& what, const std::string& object) const {
+  write_failed = true;
+  fail(what + " (disk full or not writable?)", object);
+}
+
 void File::flush() {
-  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail("flush failed", "");
+  if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) failWrite("flush failed", "");
+}
+
+File::~File() {
+  if (file_.valid() && H5Fclose(file_.release()) < 0) write_failed = true;
+}
+
+void File::close() {
+  if (!file_.valid()) return;
+  const hid_t id = file_.release();
+  if (H5Fclose(id) < 0) failWrite("close failed: buffered data may be lost", "");
 }
 
 bool File::exists(const std::string& p) const {
@@ -56,7 +79,7 @@ void File::createGroup(const std::string& g) {
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   Handle grp(H5Gcreate2(file_.get(), g.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-  if (!grp.valid()) fail("cannot create group", g);
+  if (!grp.valid()) failWrite("cannot create group", g);
 }
 
 namespace {
@@ -72,7 +95,7 @@ void File::writeScalarAttribute(const std::string& obj, const std::string& name,
   if (H5Aexists(o.get(), name.c_str()) > 0) H5Adelete(o.get(), name.c_str());
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle a(H5Acreate2(o.get(), name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!a.valid() || H5Awrite(a.get(), mem_type, data) < 0) fail("cannot write attribute " + name, obj);
+  if (!a.valid() || H5Awrite(a.get(), mem_type, data) < 0) failWrite("cannot write attribute " + name, obj);
 }
 
 void File::setAttribute(const std::string& obj, const std::string& name, double v) {
@@ -142,9 +165,9 @@ void File::writeTyped(const std::string& p, hid_t mem_type, hid_t file_type, con
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   if (exists(p)) H5Ldelete(file_.get(), p.c_str(), H5P_DEFAULT);
   Handle ds(H5Dcreate2(file_.get(), p.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT), H5Dclose);
-  if (!ds.valid()) fail("cannot create dataset", p);
+  if (!ds.valid()) failWrite("cannot create dataset", p);
   if (rows > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-    fail("cannot write dataset", p);
+    failWrite("cannot write dataset", p);
 }
 
 void File::readTyped(const std::string& p, hid_t mem_type, void* data, std::size_t count) const {
@@ -158,12 +181,41 @@ void File::readTyped(const std::string& p, hid_t mem_type, void* data, std::size
 }
 
 void File::remove(const std::string& p) {
-  if (H5Ldelete(file_.get(), p.c_str(), H5P_DEFAULT) < 0) fail("cannot delete", p);
+  if (H5Ldelete(file_.get(), p.c_str(), H5P_DEFAULT) < 0) failWrite("cannot delete", p);
 }
 
 void File::copyFrom(const File& source, const std::string& p) {
   if (H5Ocopy(source.id(), p.c_str(), file_.get(), p.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
-    fail("cannot copy from " + source.path(), p);
+    failWrite("cannot copy from " + source.path(), p);
+}
+
+void File::copyAttributesFrom(const File& source, const std::string& object) {
+  Handle from = openObject(source.id(), object);
+  if (!from.valid()) source.fail("no object", object);
+  H5O_info_t info;
+  if (H5Oget_info2(from.get(), &info, H5O_INFO_NUM_ATTRS) < 0) source.fail("cannot list attributes of", object);
+  Handle to = openObject(file_.get(), object);
+  if (!to.valid()) fail("no object", object);
+  for (hsize_t k = 0; k < info.num_attrs; ++k) {
+    Handle a(H5Aopen_by_idx(from.get(), ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!a.valid())  // attribute creation order is not tracked by default: fall back to names
+      a = Handle(H5Aopen_by_idx(from.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!a.valid()) source.fail("cannot open an attribute of", object);
+    std::string name(static_cast<std::size_t>(std::max<ssize_t>(0, H5Aget_name(a.get(), 0, nullptr))), '\0');
+    H5Aget_name(a.get(), name.size() + 1, name.data());
+    Handle type(H5Aget_type(a.get()), H5Tclose);
+    Handle space(H5Aget_space(a.get()), H5Sclose);
+    Handle mem(H5Tget_native_type(type.get(), H5T_DIR_ASCEND), H5Tclose);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+    std::vector<unsigned char> buf(static_cast<std::size_t>(std::max<hssize_t>(n, 1)) * H5Tget_size(mem.get()));
+    if (H5Aread(a.get(), mem.get(), buf.data()) < 0) source.fail("cannot read attribute " + name, object);
+    if (H5Aexists(to.get(), name.c_str()) > 0) H5Adelete(to.get(), name.c_str());
+    Handle b(H5Acreate2(to.get(), name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    const bool ok = b.valid() && H5Awrite(b.get(), mem.get(), buf.data()) >= 0;
+    if (H5Tdetect_class(mem.get(), H5T_VLEN) > 0 || H5Tis_variable_str(mem.get()) > 0)
+      H5Dvlen_reclaim(mem.get(), space.get(), H5P_DEFAULT, buf.data());
+    if (!ok) failWrite("cannot write attribute " + name, object);
+  }
 }
 
 void File::appendReal(const std::string& p, const std::vector<double>& values) {
@@ -177,7 +229,7 @@ void File::appendReal(const std::string& p, const std::vector<double>& values) {
     Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
     H5Pset_create_intermediate_group(lcpl.get(), 1);
     Handle ds(H5Dcreate2(file_.get(), p.c_str(), H5T_IEEE_F64LE, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT), H5Dclose);
-    if (!ds.valid()) fail("cannot create series", p);
+    if (!ds.valid()) failWrite("cannot create series", p);
   }
   Handle ds(H5Dopen2(file_.get(), p.c_str(), H5P_DEFAULT), H5Dclose);
   if (!ds.valid()) fail("cannot open series", p);
@@ -185,13 +237,13 @@ void File::appendReal(const std::string& p, const std::vector<double>& values) {
   hsize_t n = 0;
   H5Sget_simple_extent_dims(space.get(), &n, nullptr);
   const hsize_t new_size[1] = {n + values.size()};
-  if (H5Dset_extent(ds.get(), new_size) < 0) fail("cannot extend series", p);
+  if (H5Dset_extent(ds.get(), new_size) < 0) failWrite("cannot extend series", p);
   Handle fspace(H5Dget_space(ds.get()), H5Sclose);
   const hsize_t start[1] = {n}, count[1] = {values.size()};
   H5Sselect_hyperslab(fspace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
   Handle mspace(H5Screate_simple(1, count, nullptr), H5Sclose);
   if (H5Dwrite(ds.get(), H5T_NATIVE_DOUBLE, mspace.get(), fspace.get(), H5P_DEFAULT, values.data()) < 0)
-    fail("cannot append to series", p);
+    failWrite("cannot append to series", p);
 }
 
 std::size_t File::length(const std::string& p) const {

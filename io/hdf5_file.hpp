@@ -20,6 +20,12 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   ~Handle() { reset(); }
   void reset();
+  // Gives up ownership without closing (the caller closes and checks).
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = -1;
+    return id;
+  }
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
 
@@ -48,10 +54,21 @@ template <> inline hid_t fileType<std::uint32_t>() { return H5T_STD_U32LE; }
 template <> inline hid_t memoryType<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 template <> inline hid_t fileType<std::uint64_t>() { return H5T_STD_U64LE; }
 
+// Whether any write, flush or close of an HDF5 file failed in this process. After such a failure
+// HDF5's own shutdown at exit may touch the half-written state and crash, so the program ends
+// with _exit instead (apps/rods.cpp).
+bool writeFailed();
+
 class File {
  public:
   enum Mode { Create, ReadWrite, ReadOnly };
   File(const std::string& path, Mode mode);
+  // Closes the file, checking that HDF5 wrote everything it buffered (a full disk often shows
+  // only here); throws naming the file. The destructor closes without checking.
+  void close();
+  ~File();
+  File(File&&) = default;
+  File& operator=(File&&) = default;
   hid_t id() const { return file_.get(); }
   const std::string& path() const { return path_; }
   void flush();
@@ -94,11 +111,14 @@ class File {
   void appendReal(const std::string& path, const std::vector<double>& values);
   // Copies a group or dataset (with everything below it) from another file.
   void copyFrom(const File& source, const std::string& object_path);
+  // Copies every attribute of `object` in another file onto the same object here.
+  void copyAttributesFrom(const File& source, const std::string& object);
   std::size_t length(const std::string& path) const;
   std::vector<std::string> children(const std::string& group) const;
 
  private:
   [[noreturn]] void fail(const std::string& what, const std::string& object) const;
+  [[noreturn]] void failWrite(const std::string& what, const std::string& object) const;
   void writeScalarAttribute(const std::string& object, const std::string& name, hid_t file_type,
                             hid_t mem_type, const void* data);
   void writeTyped(const std::string& path, hid_t mem_type, hid_t file_type, const void* data,

@@ -1,12 +1,16 @@
 #include "run_file.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
+#include <memory>
 #include <iterator>
 #include <stdexcept>
 
+#include "durable_file.hpp"
 #include "feature_key.hpp"
 #include "hash64.hpp"
 #include "state_hash.hpp"
@@ -52,50 +56,115 @@ RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path
 }
 
 std::string RunFile::rebuildForResume(const std::string& path, std::size_t series_rows, std::size_t snapshots) {
+  namespace fs = std::filesystem;
   const std::string tmp = path + ".rebuild";
+  std::error_code ec;
+  fs::remove(tmp, ec);  // left by a killed rebuild (the caller holds the run folder's lock)
+  const std::string folder = parentFolder(path);
+  const std::uint64_t old_size = fs::file_size(path, ec);
+  // The copy holds at most what the old file holds.
+  requireRoom(folder, ec ? 0 : old_size, "rebuilding " + path + " to resume");
   std::string lost;
-  {
-    const h5::File old(path, h5::File::ReadOnly);
-    h5::File fresh(tmp, h5::File::Create);
-    for (const char* a : {"program", "version", "created", "run_id"})
-      fresh.setAttribute("/", a, old.attributeText("/", a));
-    fresh.createGroup("/series");
-    fresh.createGroup("/snapshots");
-    fresh.copyFrom(old, "/scene");
-    for (std::size_t k = 0; k < snapshots && lost.empty(); ++k) {
-      char name[32];
-      std::snprintf(name, sizeof name, "/snapshots/%06zu", k);
+  try {
+    std::size_t copied_snapshots = 0;
+    {
+      std::unique_ptr<const h5::File> old;
       try {
-        fresh.copyFrom(old, name);
+        old = std::make_unique<const h5::File>(path, h5::File::ReadOnly);
       } catch (const std::exception& e) {
-        lost = "snapshots from " + std::string(name) + " on (" + e.what() + ")";
+        throw RunFileUnreadable(e.what());
       }
-    }
-    try {
+      h5::File fresh(tmp, h5::File::Create);
+      for (const char* a : {"program", "version", "created", "run_id"})
+        fresh.setAttribute("/", a, old->attributeText("/", a));
+      fresh.createGroup("/series");
+      fresh.createGroup("/snapshots");
+      fresh.copyFrom(*old, "/scene");
+      for (std::size_t k = 0; k < snapshots && lost.empty(); ++k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/snapshots/%06zu", k);
+        try {
+          fresh.copyFrom(*old, name);
+          ++copied_snapshots;
+        } catch (const std::exception& e) {
+          lost = "snapshots from " + std::string(name) + " on (" + e.what() + ")";
+        }
+      }
       std::vector<std::vector<double>> columns;
       std::vector<const char*> names;
-      for (std::size_t k = 0; k < std::size(kSeries); ++k)
-        if (k < kBaseSeries || old.exists(std::string("/series/") + kSeries[k])) names.push_back(kSeries[k]);
-      for (const char* s : names) {
-        std::vector<double> v = old.readReal(std::string("/series/") + s);
-        if (v.size() < series_rows) throw std::runtime_error("only " + std::to_string(v.size()) + " rows of " + s);
-        v.resize(series_rows);
-        columns.push_back(std::move(v));
+      try {
+        for (std::size_t k = 0; k < std::size(kSeries); ++k)
+          if (k < kBaseSeries || old->exists(std::string("/series/") + kSeries[k])) names.push_back(kSeries[k]);
+        for (const char* s : names) {
+          std::vector<double> v = old->readReal(std::string("/series/") + s);
+          if (v.size() < series_rows) throw std::runtime_error("only " + std::to_string(v.size()) + " rows of " + s);
+          v.resize(series_rows);
+          columns.push_back(std::move(v));
+        }
+      } catch (const std::exception& e) {
+        lost += (lost.empty() ? "" : "; ") + std::string("the time series (") + e.what() + ")";
+        columns.clear();
       }
+      // Writing the copy is not allowed to fail: a failure here is the disk, not the old file.
       for (std::size_t k = 0; k < columns.size(); ++k) fresh.appendReal(std::string("/series/") + names[k], columns[k]);
-    } catch (const std::exception& e) {
-      lost += (lost.empty() ? "" : "; ") + std::string("the time series (") + e.what() + ")";
+      fresh.close();
     }
+    // A copy that failed for lack of room looks like a damaged old file; tell them apart.
+    if (!lost.empty() && roomFor(folder) < old_size + 1000000)
+      throw NoSpace("no space left on device for rebuilding " + path + " to resume (" + lost + "); " + folder +
+                    " has " + megabytes(roomFor(folder)) + " free; nothing was changed");
+    {
+      const h5::File check(tmp, h5::File::ReadOnly);
+      const std::size_t rows = check.exists("/series/time") ? check.length("/series/time") : 0;
+      const std::size_t snaps = check.children("/snapshots").size();
+      if (snaps != copied_snapshots || (lost.find("time series") == std::string::npos && rows != series_rows))
+        throw std::runtime_error("the rebuilt copy " + tmp + " holds " + std::to_string(rows) + " series rows and " +
+                                 std::to_string(snaps) + " snapshots where " + std::to_string(series_rows) + " and " +
+                                 std::to_string(copied_snapshots) + " were written");
+    }
+    if (!lost.empty()) {
+      // Keep what it holds: a second name for the old file, which takes no room.
+      fs::remove(path + ".damaged", ec);
+      fs::create_hard_link(path, path + ".damaged", ec);
+      if (ec) lost += " (could not keep a copy as " + path + ".damaged: " + ec.message() + ")";
+    }
+    replaceWith(tmp, path);
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
   }
-  if (!lost.empty()) std::rename(path.c_str(), (path + ".damaged").c_str());  // keep what it holds
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot replace run file '" + path + "' by its rebuilt copy " + tmp);
   return lost;
 }
 
-std::string RunFile::runIdOf(const std::string& path) {
-  const h5::File f(path, h5::File::ReadOnly);
-  return f.attributeText("/", "run_id");
+void RunFile::rewriteGroups(const std::string& path, const std::vector<std::string>& replaced,
+                            std::uint64_t extra_bytes, const std::function<void(h5::File&)>& write,
+                            const std::function<void(const h5::File&)>& verify) {
+  namespace fs = std::filesystem;
+  const std::string tmp = path + ".rewrite";
+  std::error_code ec;
+  fs::remove(tmp, ec);  // left by a killed rewrite (callers hold the run folder's lock)
+  const std::string folder = parentFolder(path);
+  const std::uint64_t old_size = fs::file_size(path, ec);
+  requireRoom(folder, (ec ? 0 : old_size) + extra_bytes, "rewriting " + path);
+  try {
+    {
+      const h5::File old(path, h5::File::ReadOnly);
+      h5::File fresh(tmp, h5::File::Create);
+      fresh.copyAttributesFrom(old, "/");
+      for (const std::string& name : old.children("/"))
+        if (std::find(replaced.begin(), replaced.end(), "/" + name) == replaced.end()) fresh.copyFrom(old, "/" + name);
+      write(fresh);
+      fresh.close();
+    }
+    {
+      const h5::File check(tmp, h5::File::ReadOnly);
+      verify(check);
+    }
+    replaceWith(tmp, path);
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
 }
 
 void RunFile::writeScene(const SceneConfig& scene) {
@@ -168,6 +237,11 @@ void RunFile::markUnstable(const std::string& diagnostic) {
 void RunFile::flush() {
   writePendingSeries();
   file_.flush();
+}
+
+void RunFile::close() {
+  writePendingSeries();
+  file_.close();
 }
 
 void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds) {

@@ -8,6 +8,9 @@
 //                     steps_per_second [, coordination, kinetic_rotational with output.in_situ]
 //   /final            the last state (as a snapshot; attrs stop_reason, wall_seconds, state_hash) plus /final/contacts: key, a, b (ids),
 //                     normal (n x 2), point (n x 2), overlap, force (n x 2)
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,6 +29,11 @@ struct SeriesRow {
   double coordination = 0, kinetic_rotational = 0;
 };
 
+// An existing run file that HDF5 cannot open (killed mid-write, truncated, not HDF5).
+struct RunFileUnreadable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class RunFile {
  public:
   // Creates (truncates) the file and writes the scene and the run's id.
@@ -36,17 +44,29 @@ class RunFile {
   // Cuts the file of a resumed run back to its checkpoint: copies the first `series_rows` series
   // rows and `snapshots` snapshots into a fresh file that replaces it (what came after the
   // checkpoint is written again by the resumed run). A file killed mid-write may have damaged
-  // metadata, so nothing is modified in place. Returns what could not be copied (empty: all of
-  // it; otherwise the old file is kept as PATH.damaged); throws if it cannot be opened at all.
+  // metadata, so nothing is modified in place: the copy is written next to it, checked (every
+  // write, the close, its row and snapshot counts), fsynced and only then renamed over it.
+  // Returns what could not be copied (empty: all of it; otherwise the old file is kept as
+  // PATH.damaged). Throws RunFileUnreadable if the old file cannot be opened at all, NoSpace or
+  // std::runtime_error when the copy cannot be written (then the old file is untouched).
   static std::string rebuildForResume(const std::string& path, std::size_t series_rows, std::size_t snapshots);
-  // The run id stored in an existing run file (throws if the file cannot be read).
-  static std::string runIdOf(const std::string& path);
+  // Replaces top-level groups of a closed run file without editing it in place: a new file gets
+  // every root attribute and every top-level object except `replaced`, `write` adds the new
+  // groups, the close is checked, `verify` inspects the reopened copy (throw to reject it), and
+  // only a copy that passed is fsynced and renamed over the old file. On any error the old file
+  // is untouched (a kill leaves PATH.rewrite, removed by the next rewrite). Throws NoSpace when
+  // the copy would not fit.
+  static void rewriteGroups(const std::string& path, const std::vector<std::string>& replaced,
+                            std::uint64_t extra_bytes, const std::function<void(h5::File&)>& write,
+                            const std::function<void(const h5::File&)>& verify);
   void writeSnapshot(const World& w);
   // Rows are buffered and written with the next snapshot, flush or final state.
   void appendSeries(const SeriesRow& row);
   // The final state with its contacts (world.contacts must be current) and the stop reason.
   void writeFinal(const World& w, const std::string& stop_reason, double wall_seconds);
   void flush();
+  // Writes what is buffered and closes the file, checking every step; throws naming the problem.
+  void close();
   // Records why a guard stopped the run (root attribute `unstable`) and flushes.
   void markUnstable(const std::string& diagnostic);
   std::size_t seriesRows() const { return series_rows_ + pending_.size(); }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -207,11 +208,28 @@ SceneConfig SceneConfig::fromString(const std::string& text, const std::string& 
 }
 
 SceneConfig SceneConfig::fromFile(const std::string& path) {
-  std::ifstream in(path);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (path.empty()) throw ConfigError("scene file '': an empty name (omit it to run the defaults)");
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ConfigError("scene file '" + path + "': no such file");
+  if (!fs::is_regular_file(st))
+    throw ConfigError("scene file '" + path + "': not a regular file (" +
+                      (fs::is_directory(st) ? std::string("a folder") : std::string("a device, pipe or socket")) +
+                      "); give a TOML file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!ec && size > kMaxSceneFileBytes)
+    throw ConfigError("scene file '" + path + "': " + std::to_string(size) + " bytes, more than the " +
+                      std::to_string(kMaxSceneFileBytes) + " a scene file may have");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError("cannot read scene file '" + path + "'");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return fromString(ss.str(), path);
+  std::string text(kMaxSceneFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxSceneFileBytes)  // grew while being read
+    throw ConfigError("scene file '" + path + "': more than the " + std::to_string(kMaxSceneFileBytes) +
+                      " bytes a scene file may have");
+  return fromString(text, path);
 }
 
 void SceneConfig::set(const std::string& assignment) {

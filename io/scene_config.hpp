@@ -36,10 +36,13 @@ struct ParamSpec {
 // The table of every scene parameter, in the order of the annotated defaults.
 const std::vector<ParamSpec>& sceneParameters();
 
+// Scene files are small text: a larger file (or a device) is refused before it is read.
+inline constexpr std::size_t kMaxSceneFileBytes = 1 << 20;
+
 class SceneConfig {
  public:
   SceneConfig();  // all defaults
-  // Reads a TOML file; unknown keys, wrong types and out-of-range values throw ConfigError.
+  // Reads a TOML file (a regular file of at most kMaxSceneFileBytes); unknown keys, wrong types and out-of-range values throw ConfigError.
   static SceneConfig fromFile(const std::string& path);
   static SceneConfig fromString(const std::string& toml_text, const std::string& source_name);
   // Applies "section.key=value" (the value in TOML syntax; bare words are taken as strings).

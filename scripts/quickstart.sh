@@ -4,4 +4,5 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$here/scripts/setup.sh" "$here/build"
-"$here/build/apps/rods" deposit "$here/examples/quick.toml" --out "$here/out/quick" "$@"
+# --overwrite: running it again replaces the previous quick run.
+"$here/build/apps/rods" deposit "$here/examples/quick.toml" --out "$here/out/quick" --overwrite "$@"

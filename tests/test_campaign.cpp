@@ -136,7 +136,7 @@ TEST_CASE("the plan lists every run folder with its commands", "[campaign]") {
                           "/x/rods", "deposit", "--set", "particles.aspect_ratio=5.0", "--set",
                           "model.bond_number=10000.0", "--set", "run.seed=1", "--set", "feed.drop_height=1.0",
                           "--set", "feed.mode=\"drop\"", "--set", "particles.count=300", "--out", r.dir,
-                          "--threads", "1", "--quiet"});
+                          "--threads", "1", "--quiet", "--overwrite"});
   CHECK(r.analyze == std::vector<std::string>{"/x/rods", "analyze", r.dir + "/run.h5", "--average", "auto",
                                               "--threads", "1"});
   // The command line builds exactly the scene the campaign checked.
