@@ -293,7 +293,8 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
     analysis::validate(p);
     // Stored at once (minutes of simulation), before the analysis that may still fail.
     const std::uint64_t bytes = 8 * (4 * std::uint64_t(p.rodCount()) + 5 * std::uint64_t(p.contactCount())) + 65536;
-    RunFile::rewriteGroups(path, {kStoredPacking}, bytes,
+    requireRoomToRewrite(path, bytes);
+    RunFile::rewriteGroups(path, {kStoredPacking},
                            [&](h5::File& f) { writeStoredPacking(f, p, report, final_hash); },
                            [&](const h5::File& f) {
                              if (f.length(kStoredPacking + "/x") != p.x.size() ||
@@ -408,7 +409,8 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   f.write("/analysis/particle_stress/phi", phi);
   };
   // The previous analysis (or none) stays until this one is complete and checked.
-  RunFile::rewriteGroups(path, {"/analysis"}, bytes, write, [&](const h5::File& f) {
+  requireRoomToRewrite(path, bytes);
+  RunFile::rewriteGroups(path, {"/analysis"}, write, [&](const h5::File& f) {
     if (f.attributeInt("/analysis", "rods") != p.rodCount() ||
         f.length("/analysis/particle_stress/phi") != r.particle_stress.sigma.size())
       throw std::runtime_error("the new /analysis did not read back whole");

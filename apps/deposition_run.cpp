@@ -13,6 +13,7 @@
 #include <random>
 
 #include "checkpoint.hpp"
+#include "durable_file.hpp"
 #include "feeder.hpp"
 #include "graph_stepper.hpp"
 #include "hash64.hpp"
@@ -310,6 +311,16 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
     pr.snapshots = out.snapshots().size();
     return pr;
   };
+  // A run file written on a full disk is damaged (HDF5 leaves half-written metadata), so the run
+  // stops while a snapshot, the series and two checkpoints still fit beside it.
+  const auto lowOnRoom = [&]() -> std::string {
+    const std::uint64_t snapshot = 64 * std::uint64_t(w.particles.size()) + 65536;
+    const std::uint64_t needed = 2 * checkpointBytes(w) + snapshot + 262144;
+    const std::uint64_t room = roomFor(s.out_dir);
+    if (room >= needed) return {};
+    return "the disk holding " + s.out_dir + " is nearly full: " + megabytes(room) + " free, less than the " +
+           megabytes(needed) + " the run needs to keep writing safely";
+  };
   const auto checkpoint = [&] {
     out.flush();
     res.checkpoint_file = checkpoints.write(w, currentProgress(), scene_toml, keep);
@@ -382,7 +393,14 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
       }
     }
     if (w.step % snapshot_every == 0) out.writeSnapshot(w);
-    if (w.step % series_every == 0) keepGood();
+    if (w.step % series_every == 0) {
+      keepGood();
+      if (const std::string why = lowOnRoom(); !why.empty() && stop.empty()) {
+        checkpoint();  // while it still fits: the run file stays whole, the run resumes from here
+        throw NoSpace(why + "; stopped at step " + std::to_string(w.step) + " with checkpoint " +
+                      res.checkpoint_file + ". Free some space, then: rods resume " + s.out_dir);
+      }
+    }
     if (stop.empty()) stop = stepLimitStop(scene, w);
     if (checkpoint_steps > 0 && w.step % checkpoint_steps == 0 && stop.empty()) checkpoint();
 
@@ -589,6 +607,7 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
     // A file that cannot be read is set aside below; a copy that cannot be written (a full disk)
     // stops the resume with the old file untouched.
     try {
+      requireRoomToRewrite(run_path, 0);  // the copy holds at most what the old file holds
       const std::string lost = RunFile::rebuildForResume(run_path, s.progress.series_rows, s.progress.snapshots);
       if (!lost.empty())
         std::fprintf(stderr, "rods: warning: %s was damaged by the interruption; not recovered: %s (the old file is "

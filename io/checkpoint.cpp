@@ -85,7 +85,6 @@ void writeCheckpoint(const std::string& path, const World& w, const RunProgress&
                      const std::string& scene_toml) {
   const std::string tmp = path + ".tmp";
   try {
-    requireRoom(parentFolder(path), checkpointBytes(w), "checkpoint '" + path + "'");
     writeCheckpointFile(tmp, w, progress, scene_toml);
     // Read it back: only a checkpoint that loads and passes its checksum replaces anything.
     const Checkpoint back = readCheckpoint(tmp);
@@ -243,6 +242,11 @@ std::string CheckpointFolder::write(const World& w, const RunProgress& progress,
   char name[48];
   std::snprintf(name, sizeof name, "/step_%012llu.h5", static_cast<unsigned long long>(w.step));
   const std::string path = dir_ + name;
+  try {
+    requireRoom(dir_, checkpointBytes(w), "checkpoint '" + path + "'");
+  } catch (const NoSpace& e) {
+    throw CheckpointError(std::string(e.what()) + "; the earlier checkpoints are kept");
+  }
   writeCheckpoint(path, w, progress, scene_toml);
   std::error_code ec;
   const std::vector<std::string> all = newestFirst();

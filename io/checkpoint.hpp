@@ -41,7 +41,7 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// `w.contacts` must be current (GraphStepper::syncWorld). Checks the room first, writes PATH.tmp,
+// `w.contacts` must be current (GraphStepper::syncWorld). Writes PATH.tmp,
 // reads it back (checksum), fsyncs and renames it into place; throws CheckpointError (with
 // nothing replaced) when any step fails.
 void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
@@ -55,7 +55,7 @@ Checkpoint readCheckpoint(const std::string& path);
 class CheckpointFolder {
  public:
   explicit CheckpointFolder(const std::string& run_dir);
-  // Writes the checkpoint of w.step, deletes the oldest beyond `keep` (never the new one) and
+  // Checks the room (CheckpointError naming it), writes the checkpoint of w.step, deletes the oldest beyond `keep` (never the new one) and
   // stale temporary files (left by a killed write); returns the path.
   std::string write(const World& w, const RunProgress& progress, const std::string& scene_toml, int keep);
   // Checkpoint files, newest (highest step) first.

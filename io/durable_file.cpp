@@ -36,7 +36,7 @@ std::uint64_t roomFor(const std::string& folder) {
 }
 
 void requireRoom(const std::string& folder, std::uint64_t bytes, const std::string& what) {
-  const std::uint64_t needed = bytes + bytes / 20 + 1000000;
+  const std::uint64_t needed = bytes + bytes / 20 + 262144;
   struct rlimit lim {};
   if (::getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY && needed > lim.rlim_cur)
     throw NoSpace(what + " needs about " + megabytes(needed) + ", more than this process's file size limit "

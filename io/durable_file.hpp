@@ -18,7 +18,7 @@ struct NoSpace : std::runtime_error {
 std::uint64_t roomFor(const std::string& folder);
 
 // Throws NoSpace ("no space left on device for WHAT: needs about N MB, FOLDER has M MB free")
-// when fewer than `bytes` (plus a margin of 1 MB and 5 %) fit in `folder`.
+// when fewer than `bytes` (plus a margin of 256 kB and 5 %) fit in `folder`.
 void requireRoom(const std::string& folder, std::uint64_t bytes, const std::string& what);
 
 // fsync of a file or a folder (its directory entries); throws std::runtime_error naming it.

@@ -62,8 +62,6 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
   fs::remove(tmp, ec);  // left by a killed rebuild (the caller holds the run folder's lock)
   const std::string folder = parentFolder(path);
   const std::uint64_t old_size = fs::file_size(path, ec);
-  // The copy holds at most what the old file holds.
-  requireRoom(folder, ec ? 0 : old_size, "rebuilding " + path + " to resume");
   std::string lost;
   try {
     std::size_t copied_snapshots = 0;
@@ -110,7 +108,7 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
       fresh.close();
     }
     // A copy that failed for lack of room looks like a damaged old file; tell them apart.
-    if (!lost.empty() && roomFor(folder) < old_size + 1000000)
+    if (!lost.empty() && roomFor(folder) < old_size + 262144)
       throw NoSpace("no space left on device for rebuilding " + path + " to resume (" + lost + "); " + folder +
                     " has " + megabytes(roomFor(folder)) + " free; nothing was changed");
     {
@@ -136,16 +134,19 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
   return lost;
 }
 
+void requireRoomToRewrite(const std::string& path, std::uint64_t extra_bytes) {
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  requireRoom(parentFolder(path), (ec ? 0 : size) + extra_bytes, "rewriting " + path);
+}
+
 void RunFile::rewriteGroups(const std::string& path, const std::vector<std::string>& replaced,
-                            std::uint64_t extra_bytes, const std::function<void(h5::File&)>& write,
+                            const std::function<void(h5::File&)>& write,
                             const std::function<void(const h5::File&)>& verify) {
   namespace fs = std::filesystem;
   const std::string tmp = path + ".rewrite";
   std::error_code ec;
   fs::remove(tmp, ec);  // left by a killed rewrite (callers hold the run folder's lock)
-  const std::string folder = parentFolder(path);
-  const std::uint64_t old_size = fs::file_size(path, ec);
-  requireRoom(folder, (ec ? 0 : old_size) + extra_bytes, "rewriting " + path);
   try {
     {
       const h5::File old(path, h5::File::ReadOnly);

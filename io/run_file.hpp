@@ -34,6 +34,9 @@ struct RunFileUnreadable : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Throws NoSpace unless a copy of the run file plus `extra_bytes` fits beside it.
+void requireRoomToRewrite(const std::string& path, std::uint64_t extra_bytes);
+
 class RunFile {
  public:
   // Creates (truncates) the file and writes the scene and the run's id.
@@ -48,16 +51,17 @@ class RunFile {
   // write, the close, its row and snapshot counts), fsynced and only then renamed over it.
   // Returns what could not be copied (empty: all of it; otherwise the old file is kept as
   // PATH.damaged). Throws RunFileUnreadable if the old file cannot be opened at all, NoSpace or
-  // std::runtime_error when the copy cannot be written (then the old file is untouched).
+  // std::runtime_error when the copy cannot be written (then the old file is untouched). The
+  // caller checks the room first (requireRoom: the copy takes at most the old file's size).
   static std::string rebuildForResume(const std::string& path, std::size_t series_rows, std::size_t snapshots);
   // Replaces top-level groups of a closed run file without editing it in place: a new file gets
   // every root attribute and every top-level object except `replaced`, `write` adds the new
   // groups, the close is checked, `verify` inspects the reopened copy (throw to reject it), and
   // only a copy that passed is fsynced and renamed over the old file. On any error the old file
-  // is untouched (a kill leaves PATH.rewrite, removed by the next rewrite). Throws NoSpace when
-  // the copy would not fit.
+  // is untouched (a kill leaves PATH.rewrite, removed by the next rewrite). The caller checks the
+  // room first (requireRoomToRewrite).
   static void rewriteGroups(const std::string& path, const std::vector<std::string>& replaced,
-                            std::uint64_t extra_bytes, const std::function<void(h5::File&)>& write,
+                            const std::function<void(h5::File&)>& write,
                             const std::function<void(const h5::File&)>& verify);
   void writeSnapshot(const World& w);
   // Rows are buffered and written with the next snapshot, flush or final state.
