@@ -58,6 +58,12 @@ double boxHeight(const SceneConfig& s) {
   return s.integer("particles.count") * area / (boxWidth(s) * 0.15) + (s.real("feed.drop_height") + 4.0) * d;
 }
 
+std::string num(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", x);
+  return b;
+}
+
 void prepareOutputDir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -77,6 +83,56 @@ std::string clock(double seconds) {
 }
 
 }  // namespace
+
+void checkDerivedQuantities(const SceneConfig& s) {
+  const double d = s.real("particles.aspect_ratio");
+  const double width = boxWidth(s), height = boxHeight(s);
+  const std::string limit = num(kMaxBoxExtent);
+  if (!(width <= kMaxBoxExtent))
+    throw ConfigError("box.width = " + num(s.real("box.width")) + ": the box would be " + num(width) +
+                      " w wide, more than the " + limit + " w positions resolve (double precision against "
+                      "moves of 1e-5 w per step)");
+  if (!(height <= kMaxBoxExtent)) {
+    if (s.real("box.height") > 0)
+      throw ConfigError("box.height = " + num(height) + ": more than the " + limit + " w positions resolve");
+    throw ConfigError("the box height derived from particles.count = " + std::to_string(s.integer("particles.count")) +
+                      ", box.width = " + num(width) + " and feed.drop_height = " + num(s.real("feed.drop_height")) +
+                      " would be " + num(height) + " w, more than the " + limit +
+                      " w positions resolve; lower them or set box.height");
+  }
+  if (s.text("feed.mode") == "drop" && !((s.real("feed.drop_height") + 1.0) * d <= kMaxBoxExtent))
+    throw ConfigError("feed.drop_height = " + num(s.real("feed.drop_height")) + " rod lengths is more than the " + limit +
+                      " w positions resolve");
+  if (s.text("feed.mode") == "fixed" && s.real("feed.insert_height") > height)
+    throw ConfigError("feed.insert_height = " + num(s.real("feed.insert_height")) + " is above the box, " + num(height) +
+                      " w high" + (s.real("box.height") > 0 ? "" : " (derived; set box.height)"));
+}
+
+std::string largeRunEstimate(const SceneConfig& s) {
+  const double n = double(s.integer("particles.count")), dt = s.real("integration.dt");
+  const double feed_s = n / s.real("feed.rate"), relax_s = s.real("stop.max_relax_time");
+  double feed_steps = feed_s / dt, relax_steps = relax_s / dt;
+  const double max_steps = double(s.integer("stop.max_steps"));
+  if (max_steps > 0) {
+    feed_steps = std::min(feed_steps, max_steps);
+    relax_steps = std::min(relax_steps, max_steps - feed_steps);
+  }
+  const double particle_steps = feed_steps * n / 2 + relax_steps * n;  // rods enter at a steady rate
+  const double memory = n * 1000.0;  // particle store, contacts and springs, cell lists: ~1 kB per rod
+  const double snapshots = (feed_s + relax_s) / s.real("output.snapshot_interval") * n * 60.0;
+  if (n < 20000 && particle_steps < 3.6e9) return {};
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  const double ram = pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+  char m[640];
+  std::snprintf(m, sizeof m,
+                "estimate for this large run: up to %.3g steps, %.3g particle-steps, about %.2g to %.2g hours on one "
+                "core (1 to 4 M particle-steps/s, bench/README.md; more threads divide it); memory about %.0f MB, "
+                "run file up to about %.0f MB of snapshots%s",
+                feed_steps + relax_steps, particle_steps, particle_steps / 4e6 / 3600, particle_steps / 1e6 / 3600,
+                memory / 1e6, snapshots / 1e6,
+                ram > 0 && memory > 0.5 * ram ? " (more than half of this machine's memory)" : "");
+  return m;
+}
 
 World worldForScene(const SceneConfig& s) {
   World w;
@@ -100,6 +156,7 @@ World worldForScene(const SceneConfig& s) {
 }
 
 TimeStepAdvice timeStepAdvice(const SceneConfig& s) {
+  checkDerivedQuantities(s);
   const World w = worldForScene(s);
   const Shape& rod = w.shapes.back();
   const AreaMoments am = areaMoments(rod);
@@ -501,6 +558,17 @@ DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions
                   "integration.dt = %g s is above the safe time step %.3g s of this scene (%s); use a smaller "
                   "integration.dt, --dt auto (%g s) or --allow-unsafe-dt",
                   dt, advice.safe_dt, advice.summary().c_str(), advice.auto_dt);
+    throw ConfigError(m);
+  }
+  const double max_overlap = scene.real("stop.max_overlap");
+  if (!(advice.overlap <= max_overlap) && !opt.allow_unsafe_dt) {
+    char m[640];
+    std::snprintf(m, sizeof m,
+                  "this scene's expected largest overlap, %.3g w (%s), is above stop.max_overlap = %g: the run "
+                  "would stop on its own overlap guard. Soften the impact (feed.max_speed, feed.drop_height or "
+                  "feed.insert_height) or the load (model.density, model.gravity, model.bond_number), stiffen "
+                  "model.k_n, or raise stop.max_overlap; --allow-unsafe-dt runs it anyway",
+                  advice.overlap, advice.overlap_cause.c_str(), max_overlap);
     throw ConfigError(m);
   }
   prepareOutputDir(opt.out_dir);

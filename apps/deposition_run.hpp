@@ -41,6 +41,19 @@ struct DepositionResult {
   std::string run_file, xdmf_file, picture_file;
 };
 
+// Box sides and heights beyond this many widths are refused: positions must resolve the moves of
+// about 1e-5 w per step, and double precision at 1e6 w resolves 1e-10 w.
+inline constexpr double kMaxBoxExtent = 1e6;
+
+// Checks what the scene's keys imply together (the box it builds, where rods enter); throws
+// ConfigError naming the key that caused the problem. timeStepAdvice calls it first.
+void checkDerivedQuantities(const SceneConfig& scene);
+
+// For a large run (20000 rods or more, or over an hour at 1 M particle-steps/s): its steps,
+// particle-steps, hours, memory and run-file size, as a line to print before it starts (empty
+// for a small run).
+std::string largeRunEstimate(const SceneConfig& scene);
+
 // Builds the world of a scene: box walls, rod shape, model parameters (no particles yet).
 World worldForScene(const SceneConfig& scene);
 

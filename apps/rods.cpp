@@ -85,6 +85,7 @@ int deposit(const std::optional<std::string>& scene_path, const std::vector<std:
               scene.real("feed.rate"), out.c_str());
   std::printf("time step %g s (%.0f steps per contact period); %s\n", scene.real("integration.dt"),
               advice.period / scene.real("integration.dt"), advice.summary().c_str());
+  if (const std::string e = rods::largeRunEstimate(scene); !e.empty()) std::printf("%s\n", e.c_str());
   std::fflush(stdout);
   return report(rods::runDeposition(scene, o), out);
 }

@@ -262,8 +262,8 @@ void SceneConfig::validate() const {
   const double width = real("box.width");
   if (width > 0 && width < d + 0.01) {
     std::ostringstream m;
-    m << "box.width = " << width << " is narrower than a rod of length d = " << d
-      << ": must be > d (0 picks 20 d)";
+    m << "box.width = " << width << " is too narrow for a rod of length d = " << d << ": must be at least d + 0.01 = "
+      << d + 0.01 << " (0 picks 20 d)";
     throw ConfigError(m.str());
   }
   if (text("feed.mode") == "fixed" && real("box.height") > 0 && real("feed.insert_height") > real("box.height")) {
