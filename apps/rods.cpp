@@ -313,12 +313,5 @@ int main(int argc, char** argv) {
     if (*inf) return info(info_path);
     return 0;
   });
-  if (rods::h5::writeFailed()) {
-    // HDF5's shutdown at exit would flush the half-written files again and may crash: the data
-    // that matters is in the last good checkpoint and the files replaced only when complete.
-    std::fflush(stdout);
-    std::fflush(stderr);
-    std::_Exit(code == 0 ? 1 : code);
-  }
   return code;
 }

@@ -1,6 +1,8 @@
 #include "hdf5_file.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <stdexcept>
 #include <vector>
 
@@ -28,11 +30,24 @@ std::atomic<bool> write_failed{false};
 bool writeFailed() { return write_failed.load(); }
 
 namespace {
+// After a close that failed (a full disk), HDF5's own shutdown at exit closes the file again and
+// crashes inside the half-written state (H5F__close_cb, HDF5 1.10). So the library's shutdown is
+// ours: the usual H5close at exit, skipped once a write has failed (every file of rods is closed
+// by then, and the data that matters is in files replaced only when complete).
+extern "C" void closeLibraryUnlessWriteFailed() {
+  if (!write_failed.load()) H5close();
+}
+
 // HDF5 prints its error stack to stderr by default; we report errors ourselves.
-struct QuietErrors {
-  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+struct LibrarySetup {
+  LibrarySetup() {
+    H5dont_atexit();  // before anything initialises the library
+    H5open();
+    std::atexit(closeLibraryUnlessWriteFailed);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
-const QuietErrors quiet_errors;
+const LibrarySetup library_setup;
 }  // namespace
 
 File::File(const std::string& path, Mode mode) : path_(path) {
@@ -184,9 +199,38 @@ void File::remove(const std::string& p) {
   if (H5Ldelete(file_.get(), p.c_str(), H5P_DEFAULT) < 0) failWrite("cannot delete", p);
 }
 
+// Copied with plain reads and writes rather than H5Ocopy: HDF5 1.10's H5Ocopy can crash when a
+// write inside it fails (a full disk), and a write error must be an exception, never a crash.
 void File::copyFrom(const File& source, const std::string& p) {
-  if (H5Ocopy(source.id(), p.c_str(), file_.get(), p.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
-    failWrite("cannot copy from " + source.path(), p);
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(source.id(), p.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0)
+    source.fail("no object", p);
+  if (info.type == H5O_TYPE_GROUP) {
+    if (p != "/" && !exists(p)) createGroup(p);
+    copyAttributesFrom(source, p);
+    for (const std::string& child : source.children(p)) copyFrom(source, (p == "/" ? "" : p) + "/" + child);
+    return;
+  }
+  if (info.type != H5O_TYPE_DATASET) source.fail("cannot copy (neither group nor dataset)", p);
+  Handle from(H5Dopen2(source.id(), p.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!from.valid()) source.fail("no dataset", p);
+  Handle type(H5Dget_type(from.get()), H5Tclose);
+  Handle space(H5Dget_space(from.get()), H5Sclose);
+  Handle dcpl(H5Dget_create_plist(from.get()), H5Pclose);  // layout, chunks and filters as they were
+  if (H5Tdetect_class(type.get(), H5T_VLEN) > 0 || H5Tis_variable_str(type.get()) > 0)
+    fail("cannot copy a variable-length dataset", p);
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  std::vector<unsigned char> buf(static_cast<std::size_t>(std::max<hssize_t>(n, 0)) * H5Tget_size(type.get()) + 1);
+  if (n > 0 && H5Dread(from.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+    source.fail("cannot read", p);
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  Handle to(H5Dcreate2(file_.get(), p.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT), H5Dclose);
+  if (!to.valid()) failWrite("cannot create dataset", p);
+  if (n > 0 && H5Dwrite(to.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+    failWrite("cannot write dataset", p);
+  to.reset();
+  copyAttributesFrom(source, p);
 }
 
 void File::copyAttributesFrom(const File& source, const std::string& object) {

@@ -55,8 +55,7 @@ template <> inline hid_t memoryType<std::uint64_t>() { return H5T_NATIVE_UINT64;
 template <> inline hid_t fileType<std::uint64_t>() { return H5T_STD_U64LE; }
 
 // Whether any write, flush or close of an HDF5 file failed in this process. After such a failure
-// HDF5's own shutdown at exit may touch the half-written state and crash, so the program ends
-// with _exit instead (apps/rods.cpp).
+// HDF5's own shutdown at exit would touch the half-written state and crash, so it is skipped.
 bool writeFailed();
 
 class File {

@@ -8,7 +8,7 @@ set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase 
     test_static_contacts test_dynamics test_contact_laws test_energy)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
 set(RODS_APP_TESTS test_scene_config test_deposition test_checkpoint test_stability test_analyze_run test_campaign
-    test_averaged_packing)
+    test_averaged_packing test_durable_writes)
 foreach(t ${RODS_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE rods_core rods_test_main)
