@@ -3,7 +3,7 @@ execute_process(COMMAND ${RODS} deposit --help RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "rods deposit --help failed: ${rc}")
 endif()
-execute_process(COMMAND ${RODS} deposit ${SRC}/tests/data/tiny.toml --out ${OUT} --threads 2
+execute_process(COMMAND ${RODS} deposit ${SRC}/tests/data/tiny.toml --out ${OUT} --threads 2 --overwrite
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "rods deposit failed: ${rc}")

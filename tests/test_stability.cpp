@@ -38,7 +38,7 @@ SceneConfig smallPile(const std::vector<std::string>& sets = {}) {
 }
 
 // Runs with the scene's safe step (`--dt auto`); returns "" or the guard's message.
-std::string runAuto(SceneConfig scene, const std::string& name) {
+std::string runAuto(SceneConfig scene, const std::string& name, bool allow_unsafe = false) {
   char dt[64];
   std::snprintf(dt, sizeof dt, "integration.dt=%.17g", timeStepAdvice(scene).auto_dt);
   scene.set(dt);
@@ -46,6 +46,7 @@ std::string runAuto(SceneConfig scene, const std::string& name) {
   o.out_dir = freshDir(name);
   o.quiet = true;
   o.threads = 2;
+  o.allow_unsafe_dt = allow_unsafe;
   try {
     const DepositionResult r = runDeposition(scene, o);
     const h5::File f(r.run_file, h5::File::ReadOnly);
@@ -142,10 +143,14 @@ TEST_CASE("an unstable run stops with a diagnostic and a checkpoint of its last 
 
 TEST_CASE("stiff and extreme scenes run stably with --dt auto or stop with the cause", "[stability][extreme]") {
   // Cohesion far beyond the paper's: stable up to Bo = 1e5; at 1e6 the cohesive overlap
-  // (F_c/k_N)^{2/3} is about 0.08 w, beyond stop.max_overlap = 0.05, so the overlap guard stops it.
+  // (F_c/k_N)^{2/3} is about 0.08 w, beyond stop.max_overlap = 0.05: the pre-run check predicts it
+  // and refuses the run; run anyway, the overlap guard stops it.
   CHECK(runAuto(smallPile({"model.bond_number=1e4"}), "bo1e4") == "");
   CHECK(runAuto(smallPile({"model.bond_number=1e5"}), "bo1e5") == "");
-  CHECK_THAT(runAuto(smallPile({"model.bond_number=1e6"}), "bo1e6"),
+  CHECK_THROWS_WITH(runAuto(smallPile({"model.bond_number=1e6"}), "bo1e6-refused"),
+                    Catch::Contains("expected largest overlap") && Catch::Contains("cohesion") &&
+                        Catch::Contains("above stop.max_overlap = 0.05"));
+  CHECK_THAT(runAuto(smallPile({"model.bond_number=1e6"}), "bo1e6", true),
              Catch::Contains("above stop.max_overlap") && Catch::Contains("particle ids"));
   // Disks and very long rods.
   CHECK(runAuto(smallPile({"particles.aspect_ratio=1"}), "d1") == "");
@@ -158,8 +163,11 @@ TEST_CASE("stiff and extreme scenes run stably with --dt auto or stop with the c
   CHECK_THROWS_WITH(runDeposition(smallPile({"model.k_n=1e6", "model.k_t=1e5"}), o),
                     Catch::Contains("above the safe time step"));
   CHECK(runAuto(smallPile({"model.k_n=1e6", "model.k_t=1e5", "particles.count=4"}), "stiff") == "");
-  // Impacts 100 times faster than a deposition's (about 10 w/s): overlaps reach ~0.1 w.
-  CHECK_THAT(runAuto(smallPile({"feed.max_speed=1000"}), "fast"),
+  // Impacts 100 times faster than a deposition's (about 10 w/s): overlaps reach ~0.1 w, as the
+  // pre-run check predicts; run anyway, a guard stops it.
+  CHECK_THROWS_WITH(runAuto(smallPile({"feed.max_speed=1000"}), "fast-refused"),
+                    Catch::Contains("expected largest overlap") && Catch::Contains("impact"));
+  CHECK_THAT(runAuto(smallPile({"feed.max_speed=1000"}), "fast", true),
              Catch::Contains("run unstable") && Catch::Contains("particle"));
 }
 
