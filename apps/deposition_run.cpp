@@ -588,20 +588,21 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
                                   const DepositionOptions& opt) {
   namespace fs = std::filesystem;
   std::string run_dir;
-  std::vector<std::string> candidates;
   if (fs::is_directory(path)) {
     run_dir = path;
-    candidates = CheckpointFolder(run_dir).newestFirst();
-    if (candidates.empty())
-      throw ConfigError("resume: '" + path + "' holds no checkpoints (looked for " + path + "/checkpoints/step_*.h5)");
   } else if (fs::is_regular_file(path)) {
-    candidates = {path};
     run_dir = fs::path(path).parent_path().parent_path().string();  // RUN_DIR/checkpoints/FILE
     if (run_dir.empty()) run_dir = ".";
   } else {
     throw ConfigError("resume: '" + path + "' is neither a run folder nor a checkpoint file");
   }
-  const RunLock lock(run_dir, "resume");
+  const RunLock lock(run_dir, "resume");  // before reading anything: a live run may be writing
+  std::vector<std::string> candidates = {path};
+  if (fs::is_directory(path)) {
+    candidates = CheckpointFolder(run_dir).newestFirst();
+    if (candidates.empty())
+      throw ConfigError("resume: '" + path + "' holds no checkpoints (looked for " + path + "/checkpoints/step_*.h5)");
+  }
   const std::string run_path = run_dir + "/run.h5";
   std::string run_id, run_problem, run_version, final_hash;
   try {

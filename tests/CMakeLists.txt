@@ -46,3 +46,8 @@ add_test(NAME rods_cli_resume
 
 # The figure scripts on synthetic run files.
 add_subdirectory(figures)
+
+# Nothing lost: two writers on one folder, refusals, kills during analyze, full disks, messages.
+add_test(NAME rods_cli_data_safety
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_data_safety.py $<TARGET_FILE:rods>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/pile.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-data-safety)
