@@ -78,6 +78,7 @@ TEST_CASE("a tiny deposition writes a complete run file, XDMF and picture", "[de
 TEST_CASE("the same scene and seed give the same deposit; threads do not matter", "[deposition]") {
   auto finalPositions = [](int threads, const std::string& name) {
     const std::string dir = (std::filesystem::temp_directory_path() / name).string();
+    std::filesystem::remove_all(dir);
     DepositionOptions o;
     o.out_dir = dir;
     o.quiet = true;

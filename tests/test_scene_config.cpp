@@ -45,7 +45,7 @@ TEST_CASE("bad scene files are rejected naming the key, the value and what is al
                     Contains("particles.aspect_ratio = 0.5") && Contains(">= 1"));
   CHECK_THROWS_WITH(parse("[particles]\ncount = 0\n"), Contains("particles.count = 0") && Contains(">= 1"));
   CHECK_THROWS_WITH(parse("[box]\nwidth = 4\n[particles]\naspect_ratio = 5\n"),
-                    Contains("box.width = 4") && Contains("narrower than a rod"));
+                    Contains("box.width = 4") && Contains("too narrow for a rod"));
   CHECK_THROWS_WITH(parse("[integration]\nintegrator = \"rk4\"\n"),
                     Contains("integration.integrator = \"rk4\"") && Contains("gear, verlet"));
   CHECK_THROWS_WITH(parse("[particles\ncount = 1\n"), Contains("scene.toml:1") && Contains("syntax"));
@@ -63,7 +63,7 @@ TEST_CASE("--set overrides with TOML values, bare words as strings, and the same
   CHECK_THROWS_WITH(c.set("feed.mode=sideways"), Contains("allowed values are drop, fixed"));
   CHECK_THROWS_WITH(c.set("particles.cont=3"), Contains("did you mean 'particles.count'"));
   CHECK_THROWS_WITH(c.set("no-equals-sign"), Contains("section.key=value"));
-  CHECK_THROWS_WITH(c.set("box.width=1"), Contains("narrower than a rod"));
+  CHECK_THROWS_WITH(c.set("box.width=1"), Contains("too narrow for a rod"));
 }
 
 TEST_CASE("an unwritable output folder is an error before any work", "[config]") {
