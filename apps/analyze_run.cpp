@@ -41,6 +41,21 @@ void requireRunFile(const h5::File& f, const std::string& path) {
   throw ConfigError("'" + path + "' is not a rods run file (its root has no attribute program = \"rods\")");
 }
 
+// /final's settlement as a sentence when it did not settle (runs before rods 0.6.0 do not say).
+std::string notSettled(const h5::File& f) {
+  try {
+    if (f.attributeInt("/final", "settled") != 0) return {};
+    Settlement st;
+    st.settled = false;
+    st.rods_in_flight = static_cast<int>(f.attributeInt("/final", "rods_in_flight"));
+    st.ke_decades = f.attributeReal("/final", "ke_decades");
+    st.ke_orders = f.attributeReal("/final", "ke_orders");
+    return st.describe();
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
 const h5::File& requireFinal(const h5::File& f, const std::string& path) {
   requireRunFile(f, path);
   if (!f.exists("/final"))
@@ -262,6 +277,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
                               const AveragingRequest& averaging) {
   const std::string folder = parentFolder(path);
   const RunLock lock(folder, "analyze");
+  std::string not_settled;
   {
     std::unique_ptr<h5::File> f;
     try {
@@ -270,6 +286,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
       throw ConfigError(std::string(e.what()) + "; rods analyze takes a run file (RUN/run.h5) or a run folder");
     }
     requireFinal(*f, path);
+    not_settled = notSettled(*f);
   }
   AveragingReport report;
   Packing p;
@@ -425,6 +442,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   s.janssen_load = r.janssen_load;
   s.averaged = averaged;
   s.averaging = report;
+  s.not_settled = not_settled;
   s.csv_dir = (std::filesystem::path(path).parent_path() / "analysis").string();
   std::filesystem::create_directories(s.csv_dir);
   writeCsv(s.csv_dir + "/density.csv", {"height_over_ymax", "area_fraction"}, {r.density.y_centre, r.density.fraction});

@@ -37,6 +37,9 @@ struct AnalyzeSummary {
   std::string csv_dir;
   bool averaged = false;
   AveragingReport averaging;  // when averaged
+  // Empty for a settled run; else /final's settlement ("not settled: 661 rods in flight, ..."):
+  // the measurements describe a deposit still in motion.
+  std::string not_settled;
 };
 
 // The run's final checkpoint: the newest in RUN_DIR/checkpoints whose state hash is /final's.

@@ -522,6 +522,7 @@ struct RunResult {
   double bulk = NAN, sigma_m = NAN, sigma_m_err = NAN, h_s = NAN, h_s_err = NAN, wall = NAN;
   double average_seconds = 0, residual = NAN;  // time averaging and its force balance (m g)
   bool converged = false;
+  bool settled = true;  // /final's settlement (runs before rods 0.6.0 do not say: taken as settled)
   // The Janssen fit of the vertical load across lines (absent before rods 0.5.0).
   double load_sigma_m = NAN, load_h_s = NAN, load_h_s_err = NAN;
   bool load_converged = false;
@@ -545,6 +546,7 @@ RunResult readResult(const PlannedRun& r) {
   x.h_s_err = a("janssen_h_s_error");
   x.converged = f.attributeInt("/analysis", "janssen_converged") != 0;
   try { x.wall = f.attributeReal("/final", "wall_seconds"); } catch (const std::exception&) {}
+  try { x.settled = f.attributeInt("/final", "settled") != 0; } catch (const std::exception&) {}
   try {  // absent in analyses written before rods 0.5.0
     x.load_sigma_m = a("janssen_load_sigma_m");
     x.load_h_s = a("janssen_load_h_s");
@@ -581,13 +583,14 @@ void writeCsv(const std::string& path, const std::vector<RunResult>& rows) {
   std::ofstream o(path);
   o << "run,aspect_ratio,bond_number,seed,rods,bulk_fraction,janssen_sigma_m,janssen_sigma_m_error,"
        "janssen_h_s,janssen_h_s_error,janssen_converged,load_sigma_m,load_h_s,load_h_s_error,load_converged,"
-       "wall_seconds,average_seconds,force_residual_median\n";
+       "wall_seconds,average_seconds,force_residual_median,settled\n";
   for (const RunResult& r : rows)
     o << r.name << ',' << num(r.d, "%.10g") << ',' << num(r.bo, "%.10g") << ',' << r.seed << ',' << r.rods << ','
       << num(r.bulk, "%.8g") << ',' << num(r.sigma_m, "%.8g") << ',' << num(r.sigma_m_err, "%.8g") << ','
       << num(r.h_s, "%.8g") << ',' << num(r.h_s_err, "%.8g") << ',' << (r.converged ? 1 : 0) << ','
       << num(r.load_sigma_m, "%.8g") << ',' << num(r.load_h_s, "%.8g") << ',' << num(r.load_h_s_err, "%.8g") << ','
-      << (r.load_converged ? 1 : 0) << ',' << num(r.wall, "%.1f") << ',' << num(r.average_seconds, "%.6g") << ',' << num(r.residual, "%.4g") << '\n';
+      << (r.load_converged ? 1 : 0) << ',' << num(r.wall, "%.1f") << ',' << num(r.average_seconds, "%.6g") << ',' << num(r.residual, "%.4g") << ','
+      << (r.settled ? 1 : 0) << '\n';
   if (!o) throw std::runtime_error("cannot write " + path);
 }
 
@@ -609,16 +612,17 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
        "network the stresses were measured on (the final state time-averaged, campaign.average_seconds = "
     << c.average << "; 0 for a network at rest).\n\n"
     << "| d | Bo | N | seeds | bulk volume fraction | sigma_m | h_s / W | Janssen fits converged | load sigma_m | "
-       "load h_s / W | load fits converged | force balance (m g) |\n"
-    << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+       "load h_s / W | load fits converged | force balance (m g) | settled |\n"
+    << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (double d : c.aspect_ratios)
     for (double bo : c.bond_numbers) {
       std::vector<double> bulk, sigma, hs, residual, load_sigma, load_hs;
       std::set<std::int64_t> ns;
-      int n = 0, conv = 0, load_conv = 0;
+      int n = 0, conv = 0, load_conv = 0, settled = 0;
       for (const RunResult& r : rows) {
         if (r.grid_d != d || r.grid_bo != bo) continue;
         ++n;
+        settled += r.settled;
         ns.insert(r.rods);
         bulk.push_back(r.bulk);
         if (std::isfinite(r.residual)) residual.push_back(r.residual);
@@ -639,7 +643,7 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
       o << "| " << compact(d) << " | " << compact(bo) << " | " << nstr << " | " << n << " | " << meanSd(bulk)
         << " | " << meanSd(sigma) << " | " << meanSd(hs) << " | " << conv << "/" << n << " | " << meanSd(load_sigma)
         << " | " << meanSd(load_hs) << " | " << load_conv << "/" << n << " | " << meanSd(residual)
-        << " |\n";
+        << " | " << settled << "/" << n << (settled < n ? " **not settled**" : "") << " |\n";
     }
   if (!o) throw std::runtime_error("cannot write " + path);
 }
@@ -650,6 +654,8 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
 // The campaign
 // ---------------------------------------------------------------------------------------------
 namespace {
+
+constexpr int kExitNotSettled = 5;  // rods deposit / resume: ran to its stop without settling
 
 struct Running {
   pid_t pid;
@@ -733,6 +739,7 @@ int runCampaign(const std::string& campaign_toml, const std::string& rods, const
   const SignalScope signals;
   std::vector<Running> running;
   std::vector<std::string> failed, interrupted;  // "name: why"
+  std::vector<std::string> not_settled;
   std::size_t next = 0;
   int stop_signal = 0;
 
@@ -778,10 +785,17 @@ int runCampaign(const std::string& campaign_toml, const std::string& rods, const
       const PlannedRun& r = plan[done.run];
       const Exit e = exitOf(status);
       const char* what = done.analysing ? "analyze" : r.state == RunState::Resume ? "resume" : "deposit";
-      if (!o.quiet || e.code != 0)
-        std::printf("%s %-24s %s exit %d, %s\n", e.code == 0 ? "done  " : e.interrupted() ? "stop  " : "FAILED",
+      // A run that ran to its stop without settling is finished: analysed, marked in the summary.
+      const bool unsettled = !done.analysing && e.code == kExitNotSettled;
+      if (unsettled) not_settled.push_back(r.name);
+      if (!o.quiet || (e.code != 0 && !unsettled))
+        std::printf("%s %-24s %s exit %d, %s\n",
+                    e.code == 0 ? "done  " : unsettled ? "UNSETTLED" : e.interrupted() ? "stop  " : "FAILED",
                     r.name.c_str(), what, e.code, clockTime(since(done.start)).c_str());
-      if (e.code == 0 && !done.analysing) {
+      if (unsettled)
+        std::printf("warning: %s did not settle (rods in flight or KE far from the criterion, see %s/log.txt); "
+                    "analysed anyway and marked in the summary\n", r.name.c_str(), r.dir.c_str());
+      if ((e.code == 0 || unsettled) && !done.analysing) {
         if (!stop_signal) start(done.run, true);
         else interrupted.push_back(r.name + " (finished; analysis not started)");
       } else if (e.code == 0) {
@@ -798,6 +812,7 @@ int runCampaign(const std::string& campaign_toml, const std::string& rods, const
   }
 
   for (const std::string& f : failed) std::printf("failed: %s\n", f.c_str());
+  for (const std::string& n : not_settled) std::printf("not settled: %s\n", n.c_str());
   if (stop_signal || !interrupted.empty()) {
     std::printf("interrupted:");
     for (const std::string& n : interrupted) std::printf(" %s", n.c_str());

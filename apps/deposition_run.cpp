@@ -52,9 +52,15 @@ double boxWidth(const SceneConfig& s) {
 
 double boxHeight(const SceneConfig& s) {
   if (s.real("box.height") > 0) return s.real("box.height");
-  // Room for a deposit as loose as area fraction 0.15, plus the feed above it.
   const double d = s.real("particles.aspect_ratio");
   const double area = areaMoments(makeRod(d)).area;
+  if (s.text("feed.mode") == "fixed") {
+    // Rods fall from the top of the box: room for a deposit at area fraction 0.3 (looser than the
+    // loosest measured here, 0.335 at d = 10 and Bo = 1e4) and the insertion band above it.
+    return s.integer("particles.count") * area / (boxWidth(s) * 0.3) + 4.0 * d;
+  }
+  // Room for a deposit as loose as area fraction 0.15, plus the feed above it (drop mode inserts
+  // relative to the deposit, so the wall height only bounds it).
   return s.integer("particles.count") * area / (boxWidth(s) * 0.15) + (s.real("feed.drop_height") + 4.0) * d;
 }
 
@@ -134,6 +140,31 @@ std::string largeRunEstimate(const SceneConfig& s) {
   return m;
 }
 
+namespace {
+// Where rods enter: drop mode above the deposit top, fixed mode above the floor.
+double insertionHeightAboveFloor(const SceneConfig& s) {
+  const double d = s.real("particles.aspect_ratio");
+  if (s.text("feed.mode") == "drop") return (s.real("feed.drop_height") + 1.0) * d + 0.5 * d;  // above the deposit
+  return s.real("feed.insert_height") > 0 ? s.real("feed.insert_height") : boxHeight(s) - d;
+}
+}  // namespace
+
+double landingDeadline(const SceneConfig& s) {
+  const double fall = std::sqrt(2.0 * insertionHeightAboveFloor(s) / s.real("model.gravity"));
+  return 2.0 * fall + 1.0;
+}
+
+std::string stopRuleSummary(const SceneConfig& s) {
+  const double fall = std::sqrt(2.0 * insertionHeightAboveFloor(s) / s.real("model.gravity"));
+  char m[400];
+  std::snprintf(m, sizeof m,
+                "stop: once every rod has landed (touches something; a fall from the insertion height takes "
+                "%.2f s, the deadline is %.2f s after the last insertion), when KE/rod falls %g decades below "
+                "its peak, or %g s after the landing (stop.max_relax_time)",
+                fall, landingDeadline(s), s.real("stop.ke_orders"), s.real("stop.max_relax_time"));
+  return m;
+}
+
 World worldForScene(const SceneConfig& s) {
   World w;
   ModelParams& p = w.params;
@@ -166,8 +197,8 @@ TimeStepAdvice timeStepAdvice(const SceneConfig& s) {
   c.inertia = w.params.density * am.second_moment;
   c.lever = rod.boundingRadius();
   // Fall from the top of the insertion band (drop mode: drop height plus the one-length spread).
-  const double fall = s.text("feed.mode") == "drop" ? (s.real("feed.drop_height") + 1.0) * d + 0.5 * d
-                                                    : (s.real("feed.insert_height") > 0 ? s.real("feed.insert_height") : boxHeight(s)) + d;
+  const double fall = s.text("feed.mode") == "drop" ? insertionHeightAboveFloor(s)
+                                                    : insertionHeightAboveFloor(s) + 2.0 * d;
   c.impact_speed = s.real("feed.max_speed") + std::sqrt(2.0 * g * fall);
   // The whole deposit (as loose as area fraction 0.5) resting on one rod length: no Janssen
   // screening, so an upper bound.
@@ -234,6 +265,30 @@ void finishOutputs(const Session& s, RunFile& out, DepositionResult& res) {
   writePackingSvg(s.world, res.picture_file, so);
 }
 
+// Rods that no chain of contacts (touching or within the cohesion range) joins to a wall or the
+// floor: falling, alone or in a cluster that met in the air, or bouncing. w.contacts must be
+// current (GraphStepper::syncWorld).
+int rodsInFlight(const World& w) {
+  const ParticleStore& p = w.particles;
+  std::vector<int> parent(static_cast<std::size_t>(p.size()));
+  for (int i = 0; i < p.size(); ++i) parent[i] = i < p.first_mobile ? 0 : i;  // the walls are one support
+  const auto root = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const Contact& c : w.contacts) {
+    if (c.delta < -w.params.cohesion_range) continue;  // detected, not yet touching
+    const int a = root(c.a), b = root(c.b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the walls' root 0 stays a root
+  }
+  int n = 0;
+  for (int i = p.first_mobile; i < p.size(); ++i) n += p.first_mobile == 0 || root(i) != 0;
+  return n;
+}
+
+// Decades the KE per rod fell below its peak since the relaxation clock started.
+double keDecades(const RunProgress& pr) { return pr.ke_ref > 0 && pr.ke > 0 ? std::log10(pr.ke_ref / pr.ke) : 0.0; }
+
 // Kinetic plus gravitational potential energy of particle i (potential zero at the origin).
 double mechanicalEnergy(const World& w, int i) {
   const ParticleStore& p = w.particles;
@@ -290,18 +345,19 @@ std::string deepestContact(World& w, GraphStepper& stepper, double limit) {
 }
 
 // The relaxation's end in this state under these settings (empty: not yet), judged on the
-// progress of the last series row: the kinetic-energy rule or the relaxation cap.
+// progress of the last series row: the kinetic-energy rule or the relaxation cap, both counted
+// from when the last rod landed.
 std::string relaxationStop(const SceneConfig& scene, const RunProgress& pr, const World& w) {
-  if (pr.feed_end_time < 0) return {};
+  if (pr.landed_time < 0) return {};
   const double orders = scene.real("stop.ke_orders"), relax_cap = scene.real("stop.max_relax_time");
-  char why[160];
+  char why[200];
   if (pr.ke_ref > 0 && pr.ke < pr.ke_ref * std::pow(10.0, -orders)) {
-    std::snprintf(why, sizeof why, "kinetic energy fell %g decades below its peak after the last insertion", orders);
+    std::snprintf(why, sizeof why, "kinetic energy fell %g decades below its peak after the last rod landed", orders);
     return why;
   }
-  if (w.time - pr.feed_end_time >= relax_cap) {
-    std::snprintf(why, sizeof why, "relaxation time cap of %g s reached (KE fell %.2f of %g decades)", relax_cap,
-                  pr.ke_ref > 0 && pr.ke > 0 ? std::log10(pr.ke_ref / pr.ke) : 0.0, orders);
+  if (w.time - pr.landed_time >= relax_cap) {
+    std::snprintf(why, sizeof why, "relaxation time cap of %g s after the last rod landed reached (KE fell %.2f of %g decades)",
+                  relax_cap, keDecades(pr), orders);
     return why;
   }
   return {};
@@ -317,6 +373,18 @@ std::string stepLimitStop(const SceneConfig& scene, const World& w) {
 std::string stopReasonAt(const SceneConfig& scene, const RunProgress& pr, const World& w) {
   const std::string r = relaxationStop(scene, pr, w);
   return r.empty() ? stepLimitStop(scene, w) : r;
+}
+
+// Whether the final state is a packing: no rod in flight, and the KE rule met or at least half of
+// its decades reached (a cohesive packing that still rings counts; a deposit still falling not).
+Settlement settlementOf(const SceneConfig& scene, const RunProgress& pr, const World& w, const std::string& stop) {
+  Settlement st;
+  st.rods_in_flight = rodsInFlight(w);
+  st.ke_decades = keDecades(pr);
+  st.ke_orders = scene.real("stop.ke_orders");
+  const bool ke_rule = stop.rfind("kinetic energy fell", 0) == 0;
+  st.settled = pr.landed_time >= 0 && st.rods_in_flight == 0 && (ke_rule || st.ke_decades >= 0.5 * st.ke_orders);
+  return st;
 }
 
 // The deposition loop, from a fresh start or a checkpoint.
@@ -344,6 +412,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   const std::uint64_t snapshot_every = steps_of(scene.real("output.snapshot_interval"));
   const double progress_every = scene.real("output.progress_interval");
   const double orders = scene.real("stop.ke_orders");
+  const double landing_deadline = landingDeadline(scene);
   const auto checkpoint_steps = static_cast<std::uint64_t>(scene.integer("checkpoint.every_steps"));
   const double checkpoint_wall = 60.0 * scene.real("checkpoint.every_minutes");
   const int keep = static_cast<int>(scene.integer("checkpoint.keep"));
@@ -444,9 +513,15 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
         row.kinetic_rotational = n > 0 ? an.kinetic_rotational / n : 0;
       }
       out.appendSeries(row);
-      if (pr.feed_end_time >= 0) {
-        pr.ke_ref = std::max(pr.ke_ref, pr.ke);  // the peak after the last insertion (late rods still fall)
-        stop = relaxationStop(scene, pr, w);  // the step limit is judged below, at every step
+      if (pr.feed_end_time >= 0 && pr.landed_time < 0) {
+        // The clock starts when the deposit has received the last rod (or at the deadline, for
+        // rods that never come to touch anything).
+        stepper.syncWorld();
+        if (rodsInFlight(w) == 0 || w.time - pr.feed_end_time >= landing_deadline) pr.landed_time = w.time;
+      }
+      if (pr.landed_time >= 0) {
+        pr.ke_ref = std::max(pr.ke_ref, pr.ke);  // the peak since the last rod landed
+        stop = relaxationStop(scene, pr, w);    // the step limit is judged below, at every step
       }
     }
     if (w.step % snapshot_every == 0) out.writeSnapshot(w);
@@ -470,17 +545,24 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
         const double wall = std::chrono::duration<double>(now - t0).count();
         const double sim_rate = (w.time - time_before) / std::max(wall, 1e-9);  // simulated s per wall s
         char line[256];
+        if (pr.landed_time < 0) stepper.syncWorld();  // for the rods in flight
         if (pr.feed_end_time < 0) {
           const double eta = (double(total - feeder.inserted()) / scene.real("feed.rate")) / sim_rate;
           std::snprintf(line, sizeof line,
-                        "feeding %d/%d rods  t = %.3f s  %.0f steps/s  feed ETA %s  KE/rod %.2e  max overlap/w %.1e",
-                        feeder.inserted(), total, w.time, steps_per_s, clock(eta).c_str(), pr.ke,
+                        "feeding %d/%d rods (%d in flight)  t = %.3f s  %.0f steps/s  feed ETA %s  KE/rod %.2e  max "
+                        "overlap/w %.1e",
+                        feeder.inserted(), total, rodsInFlight(w), w.time, steps_per_s, clock(eta).c_str(), pr.ke,
                         stepper.lastStats().max_overlap);
+        } else if (pr.landed_time < 0) {
+          std::snprintf(line, sizeof line,
+                        "landing: %d of %d rods in flight  t = %.3f s (%.2f s after the last insertion, deadline %.2f s)"
+                        "  %.0f steps/s  KE/rod %.2e",
+                        rodsInFlight(w), feeder.inserted(), w.time, w.time - pr.feed_end_time, landing_deadline,
+                        steps_per_s, pr.ke);
         } else {
           std::snprintf(line, sizeof line,
                         "relaxing %d rods  t = %.3f s  %.0f steps/s  KE/rod %.2e (%.2f of %g decades)  max overlap/w %.1e",
-                        feeder.inserted(), w.time, steps_per_s, pr.ke,
-                        pr.ke_ref > 0 && pr.ke > 0 ? std::log10(pr.ke_ref / pr.ke) : 0.0, orders,
+                        feeder.inserted(), w.time, steps_per_s, pr.ke, keDecades(pr), orders,
                         stepper.lastStats().max_overlap);
         }
         std::printf(tty ? "\r%s\033[K" : "%s\n", line);
@@ -491,7 +573,8 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   if (!opt.quiet && tty) std::printf("\n");
   if (res.signal == 0) {
     stepper.syncWorld();
-    out.writeFinal(w, stop, wall_now());
+    res.settlement = settlementOf(scene, pr, w, stop);
+    out.writeFinal(w, stop, wall_now(), res.settlement);
   }
   checkpoint();  // the end, or the interruption
   out.close();

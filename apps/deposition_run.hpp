@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "run_file.hpp"
 #include "scene_config.hpp"
 #include "stability.hpp"
 #include "world.hpp"
@@ -39,7 +40,15 @@ struct DepositionResult {
   double kinetic_energy_per_particle = 0;
   double area_fraction = 0;  // of the bulk, see docs/output.md
   std::string run_file, xdmf_file, picture_file;
+  Settlement settlement;  // of the final state (when it ran to its stop)
 };
+
+// Seconds after the last insertion by which every rod should have landed: twice the fall from
+// the insertion height, plus 1 s. Past it the relaxation clock starts anyway.
+double landingDeadline(const SceneConfig& scene);
+
+// The stop rule of a scene in words, with its numbers (printed before a run).
+std::string stopRuleSummary(const SceneConfig& scene);
 
 // Box sides and heights beyond this many widths are refused: positions must resolve the moves of
 // about 1e-5 w per step, and double precision at 1e6 w resolves 1e-10 w.

@@ -23,6 +23,9 @@
 
 namespace {
 
+// A run that ran to its stop without settling (rods in flight, KE far from the criterion).
+constexpr int kExitNotSettled = 5;
+
 // Prints the outcome; an interrupted run exits with 128 + the signal, as shells expect.
 int report(const rods::DepositionResult& r, const std::string& run) {
   if (r.already_finished) {
@@ -39,6 +42,10 @@ int report(const rods::DepositionResult& r, const std::string& run) {
     return 128 + r.signal;
   }
   std::printf("stopped: %s\n", r.stop_reason.c_str());
+  if (!r.settlement.settled)
+    std::printf("NOT SETTLED: %d rods in flight, KE fell %.2f of %g decades: the final state is not a packing "
+                "(raise stop.max_relax_time and continue with: rods resume %s)\n",
+                r.settlement.rods_in_flight, r.settlement.ke_decades, r.settlement.ke_orders, run.c_str());
   std::printf("%d rods, %llu steps, %.3f s simulated in %.1f s wall (%.3g particle-steps/s on average)\n",
               r.inserted, static_cast<unsigned long long>(r.steps), r.sim_time, r.wall_seconds,
               double(r.steps) * r.inserted / 2 / std::max(r.wall_seconds, 1e-9));
@@ -47,7 +54,7 @@ int report(const rods::DepositionResult& r, const std::string& run) {
               r.kinetic_energy_per_particle, r.area_fraction);
   std::printf("wrote %s, %s%s%s; checkpoint %s\n", r.run_file.c_str(), r.xdmf_file.c_str(),
               r.picture_file.empty() ? "" : ", ", r.picture_file.c_str(), r.checkpoint_file.c_str());
-  return 0;
+  return r.settlement.settled ? 0 : kExitNotSettled;
 }
 
 int deposit(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets, int threads,
@@ -85,6 +92,7 @@ int deposit(const std::optional<std::string>& scene_path, const std::vector<std:
               scene.real("feed.rate"), out.c_str());
   std::printf("time step %g s (%.0f steps per contact period); %s\n", scene.real("integration.dt"),
               advice.period / scene.real("integration.dt"), advice.summary().c_str());
+  std::printf("%s\n", rods::stopRuleSummary(scene).c_str());
   if (const std::string e = rods::largeRunEstimate(scene); !e.empty()) std::printf("%s\n", e.c_str());
   std::fflush(stdout);
   return report(rods::runDeposition(scene, o), out);
@@ -126,6 +134,9 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
     }
     started = std::chrono::steady_clock::now();
     const rods::AnalyzeSummary s = rods::analyzeRunFile(path, {}, request);
+    if (!s.not_settled.empty())
+      std::fprintf(stderr, "rods: warning: %s did not settle (%s): its measurements describe a deposit still in "
+                   "motion\n", path.c_str(), s.not_settled.c_str());
     if (s.averaged)
       std::printf("  last window %g s (%llu steps; %d window(s), %g s simulated); KE/rod %.2e -> %.2e; force "
                   "balance, median over rods of |sum F + m g|: %.2g m g instantaneous, %.2g m g averaged (90th "
@@ -203,7 +214,8 @@ int info(const std::string& path) {
 }
 
 // Runs a command and maps its failure to the exit status: 2 bad input or a busy folder, 3 no
-// usable checkpoint, 4 a guard stopped the run, 128 + signal interrupted, 1 anything else.
+// usable checkpoint, 4 a guard stopped the run, 128 + signal interrupted, 1 anything else (5, a
+// run that did not settle, comes from report()).
 template <class Command>
 int run(const Command& command) {
   try {

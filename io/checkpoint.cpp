@@ -25,6 +25,12 @@ void serialize(Archive& ar, RunProgress& p) {
      p.energy_in, p.series_rows, p.snapshots);
 }
 
+// What format 2 added, after everything format 1 holds.
+template <class Archive>
+void serializeFormat2(Archive& ar, RunProgress& p) {
+  ar(p.landed_time);
+}
+
 namespace {
 
 constexpr const char* kFormatName = "rods-checkpoint";
@@ -111,6 +117,8 @@ void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgre
     {
       cereal::PortableBinaryOutputArchive ar(graph);
       ar(w.params, w.integrator, w.gear_c0, w.shapes, p.first_mobile, w.step, w.time, progress);
+      RunProgress copy = progress;
+      serializeFormat2(ar, copy);
     }
     const std::string g = graph.str();
     Writer out{f, hash};
@@ -185,9 +193,9 @@ Checkpoint readCheckpoint(const std::string& path) {
     throw fail("not a rods checkpoint");
   }
   const std::int64_t version = f.attributeInt("/", "format_version");
-  if (version != kCheckpointFormat)
+  if (version < 1 || version > kCheckpointFormat)
     throw fail("format version " + std::to_string(version) + ", this rods (" + kRodsVersion +
-               ") reads version " + std::to_string(kCheckpointFormat));
+               ") reads versions 1 to " + std::to_string(kCheckpointFormat));
   Hash64 hash;
   try {
     Reader in{f, hash};
@@ -198,6 +206,8 @@ Checkpoint readCheckpoint(const std::string& path) {
       std::istringstream graph(std::string(g.begin(), g.end()), std::ios::binary);
       cereal::PortableBinaryInputArchive ar(graph);
       ar(w.params, w.integrator, w.gear_c0, w.shapes, p.first_mobile, w.step, w.time, c.progress);
+      if (version >= 2) serializeFormat2(ar, c.progress);
+      else c.progress.landed_time = c.progress.feed_end_time;  // format 1: the clock started at the last insertion
     }
     const auto n = static_cast<std::size_t>(f.attributeInt("/", "particles"));
     const auto m = static_cast<std::size_t>(f.attributeInt("/", "contacts"));

@@ -14,7 +14,8 @@
 
 namespace rods {
 
-inline constexpr std::int64_t kCheckpointFormat = 1;
+// 2: RunProgress gained landed_time (format 1 files are read with landed_time = feed_end_time).
+inline constexpr std::int64_t kCheckpointFormat = 2;
 
 // What a deposition carries besides the world, and where its output file stood.
 struct RunProgress {
@@ -22,7 +23,10 @@ struct RunProgress {
   int feeder_inserted = 0;
   std::string feeder_random;       // generator state (std::mt19937_64 text form)
   double feed_end_time = -1;       // time of the last insertion (-1: still feeding)
-  double ke_ref = -1;              // peak KE/rod after the last insertion
+  // When the relaxation clock started (-1: not yet): the first series row after the last
+  // insertion with no rod in flight (every rod touching something), or the landing deadline.
+  double landed_time = -1;
+  double ke_ref = -1;              // peak KE/rod since landed_time
   double ke = 0;                   // KE/rod at the last series row
   double wall_seconds = 0;         // wall time of all sessions up to the checkpoint
   double energy_in = 0;            // KE + PE of every rod when inserted (the energy guard)

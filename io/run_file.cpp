@@ -245,9 +245,21 @@ void RunFile::close() {
   file_.close();
 }
 
-void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds) {
+std::string Settlement::describe() const {
+  char b[200];
+  std::snprintf(b, sizeof b, "%s: %d rods in flight, KE fell %.2f of %g decades", settled ? "settled" : "not settled",
+                rods_in_flight, ke_decades, ke_orders);
+  return b;
+}
+
+void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds,
+                         const Settlement& settlement) {
   writeParticles(w, "/final");
   file_.setAttribute("/final", "stop_reason", stop_reason);
+  file_.setAttribute("/final", "settled", std::int64_t{settlement.settled});
+  file_.setAttribute("/final", "rods_in_flight", std::int64_t{settlement.rods_in_flight});
+  file_.setAttribute("/final", "ke_decades", settlement.ke_decades);
+  file_.setAttribute("/final", "ke_orders", settlement.ke_orders);
   file_.setAttribute("/final", "wall_seconds", wall_seconds);
   file_.setAttribute("/final", "state_hash", hex64(stateHash(w)));
   const std::size_t n = w.contacts.size();

@@ -21,12 +21,22 @@
 
 namespace rods {
 
-inline constexpr const char* kRodsVersion = "0.5.0";
+inline constexpr const char* kRodsVersion = "0.6.0";
 
 struct SeriesRow {
   double time, inserted, kinetic_energy, contacts, max_overlap, steps_per_second;
   // In-situ columns, written only when the scene asks for them (output.in_situ).
   double coordination = 0, kinetic_rotational = 0;
+};
+
+// Whether a run's final state is a packing (docs/output.md, "The protocol"): written as /final's
+// attributes settled, rods_in_flight, ke_decades and ke_orders.
+struct Settlement {
+  bool settled = true;
+  int rods_in_flight = 0;  // rods touching nothing at the end
+  double ke_decades = 0;   // decades KE/rod fell below its peak after the landing
+  double ke_orders = 0;    // decades the stop rule asked for
+  std::string describe() const;  // "not settled: 661 rods in flight, KE fell 0.06 of 3 decades"
 };
 
 // An existing run file that HDF5 cannot open (killed mid-write, truncated, not HDF5).
@@ -67,7 +77,7 @@ class RunFile {
   // Rows are buffered and written with the next snapshot, flush or final state.
   void appendSeries(const SeriesRow& row);
   // The final state with its contacts (world.contacts must be current) and the stop reason.
-  void writeFinal(const World& w, const std::string& stop_reason, double wall_seconds);
+  void writeFinal(const World& w, const std::string& stop_reason, double wall_seconds, const Settlement& settlement);
   void flush();
   // Writes what is buffered and closes the file, checking every step; throws naming the problem.
   void close();

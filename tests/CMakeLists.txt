@@ -51,3 +51,8 @@ add_subdirectory(figures)
 add_test(NAME rods_cli_data_safety
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_data_safety.py $<TARGET_FILE:rods>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/pile.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-data-safety)
+
+# A deposition ends only when it has settled: rods from the top of a tall box (rods 0.6.0).
+add_test(NAME rods_cli_settle
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_settle.py $<TARGET_FILE:rods>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/tall_box.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-settle)

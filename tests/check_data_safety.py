@@ -28,6 +28,11 @@ os.makedirs(work)
 STALL = dict(os.environ, RODS_CHECKPOINT_STALL_SECONDS="1.0")  # keeps a run alive mid-checkpoint
 
 
+# The pile is cut at stop.max_steps = 100000, long before its KE falls 12 decades: a deposit or
+# resume that ran to that stop exits with 5 (not settled).
+CUT = 5
+
+
 def run(args, check=0, env=None, limit=None, timeout=300):
     """Runs rods; `limit` caps the size of any file it writes (bytes), as a full disk would."""
     def cap():
@@ -100,7 +105,7 @@ def busy(p, holder):
 # Snapshots every 0.01 s so that a file size limit of a few hundred kB is reached mid-run.
 OUT = ["--set", "output.snapshot_interval=0.01"]
 whole = os.path.join(work, "whole")
-run(["deposit", scene, "--out", whole, "--threads", "1", "--quiet"] + OUT)
+run(["deposit", scene, "--out", whole, "--threads", "1", "--quiet"] + OUT, check=CUT)
 reference = final_hash(whole)
 assert reference[1] == 100000, reference
 
@@ -113,7 +118,7 @@ busy(run(["deposit", scene, "--out", d, "--quiet", "--overwrite"], check=None), 
 busy(run(["resume", d, "--quiet"], check=None), p)
 busy(run(["analyze", d, "--average", "0"], check=None), p)
 out, err = p.communicate(timeout=300)
-assert p.returncode == 0, (out, err)
+assert p.returncode == CUT, (out, err)
 assert final_hash(d) == reference
 same_output(whole, d)
 print("1. second deposit, resume, analyze on a live run: refused")
@@ -129,7 +134,7 @@ r1 = start(["resume", d, "--threads", "1", "--quiet"], env=STALL)
 wait_for(lambda: mid_checkpoint(d), r1, "the resumed run's checkpoint")
 busy(run(["resume", d, "--quiet"], check=None), r1)
 out, err = r1.communicate(timeout=300)
-assert r1.returncode == 0, (out, err)
+assert r1.returncode == CUT, (out, err)
 assert final_hash(d) == reference
 same_output(whole, d)
 print("2. two resumes: one refused, the other's run complete")
@@ -164,7 +169,7 @@ d = os.path.join(work, "overwrite")
 shutil.copytree(whole, d)
 run(["analyze", d, "--average", "0"])
 assert os.path.isdir(os.path.join(d, "analysis"))
-run(["deposit", scene, "--out", d, "--quiet", "--overwrite", "--set", "stop.max_steps=20000"])
+run(["deposit", scene, "--out", d, "--quiet", "--overwrite", "--set", "stop.max_steps=20000"], check=CUT)
 assert not os.path.exists(os.path.join(d, "analysis")), "the old run's CSV files were left"
 assert checkpoints(d) == ["step_000000010000.h5", "step_000000020000.h5"], checkpoints(d)  # the new run's only
 with h5py.File(os.path.join(d, "run.h5"), "r") as f:
@@ -229,7 +234,7 @@ before = folder_state(d)
 p = run(["resume", d, "--quiet"], check=None, limit=size // 2)  # the rebuild's copy cannot fit
 assert p.returncode == 1 and "file size limit (ulimit -f)" in p.stderr and "nothing was changed" in p.stderr, p.stderr
 assert folder_state(d) == before
-run(["resume", d, "--threads", "1", "--quiet"])
+run(["resume", d, "--threads", "1", "--quiet"], check=CUT)
 assert final_hash(d) == reference
 same_output(whole, d)
 before = folder_state(d)
@@ -260,7 +265,7 @@ else:
         assert folder_state(d) == before
         os.remove(os.path.join(mnt, "fill"))
         subprocess.run(["mount", "-o", "remount,size=64m", mnt], check=True)
-        run(["resume", d, "--threads", "1", "--quiet"])
+        run(["resume", d, "--threads", "1", "--quiet"], check=CUT)
         assert final_hash(d) == reference
         same_output(whole, d)
         print("8. real 1 MB tmpfs: stopped with a checkpoint, resume refused while full, then bit-identical")

@@ -16,7 +16,12 @@ shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
 
 
-def run(args, env=None, check=0):
+# The pile is cut at stop.max_steps = 100000, long before its KE falls 12 decades: rods reports
+# it as not settled, with exit status 5.
+CUT = 5
+
+
+def run(args, env=None, check=CUT):
     p = subprocess.run([rods] + args, capture_output=True, text=True, env=env)
     assert p.returncode == check, (args, p.returncode, p.stdout, p.stderr)
     return p

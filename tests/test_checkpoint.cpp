@@ -244,7 +244,7 @@ TEST_CASE("bad checkpoints are rejected with the file and the problem", "[checkp
 
   const std::string future = copy("future.h5");
   h5::File(future, h5::File::ReadWrite).setAttribute("/", "format_version", std::int64_t{99});
-  CHECK_THAT(rejection(future), Catch::Contains("format version 99") && Catch::Contains("reads version 1"));
+  CHECK_THAT(rejection(future), Catch::Contains("format version 99") && Catch::Contains("reads versions 1 to 2"));
 
   CHECK_THAT(rejection(dir + "/run.h5"), Catch::Contains("not a rods checkpoint"));
   CHECK_THAT(rejection(dir + "/missing.h5"), Catch::Contains("no such file"));
