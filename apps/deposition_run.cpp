@@ -413,6 +413,14 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   const double progress_every = scene.real("output.progress_interval");
   const double orders = scene.real("stop.ke_orders");
   const double landing_deadline = landingDeadline(scene);
+  // Rods inserted per simulated second so far, or over the whole feed once it is done.
+  const auto achievedRate = [&] {
+    const double t = pr.feed_end_time >= 0 ? pr.feed_end_time : w.time;
+    return t > 0 ? double(feeder.inserted()) / t : 0.0;
+  };
+  // The feed rate is judged after a tenth of the requested feed time (at least 0.1 s).
+  const double rate_check_time = std::max(0.1, 0.1 * double(total) / scene.real("feed.rate"));
+  bool rate_warned = false;
   const auto checkpoint_steps = static_cast<std::uint64_t>(scene.integer("checkpoint.every_steps"));
   const double checkpoint_wall = 60.0 * scene.real("checkpoint.every_minutes");
   const int keep = static_cast<int>(scene.integer("checkpoint.keep"));
@@ -494,6 +502,15 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
       throw unstable(e.what());
     }
     if (pr.feed_end_time < 0 && feeder.done()) pr.feed_end_time = w.time;
+    if (!rate_warned && pr.feed_end_time < 0 && w.step % series_every == 0 && w.time >= rate_check_time &&
+        achievedRate() < 0.9 * scene.real("feed.rate")) {
+      rate_warned = true;  // once per process: the band keeps limiting it
+      std::fprintf(stderr,
+                   "rods: warning: the feed is behind its schedule: %.0f rods/s of the %g requested (feed.rate) after "
+                   "%.2f s; the insertion band (one rod length above the insertion line) is full and rods wait for "
+                   "room. The feed takes longer; lower feed.rate to what the band admits\n",
+                   achievedRate(), scene.real("feed.rate"), w.time);
+    }
     if (stepper.lastStats().max_overlap > overlap_limit) throw unstable(deepestContact(w, stepper, overlap_limit));
 
     if (w.step % series_every == 0) {
@@ -547,12 +564,13 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
         char line[256];
         if (pr.landed_time < 0) stepper.syncWorld();  // for the rods in flight
         if (pr.feed_end_time < 0) {
-          const double eta = (double(total - feeder.inserted()) / scene.real("feed.rate")) / sim_rate;
+          const double rate = achievedRate(), left = double(total - feeder.inserted());
+          const double eta = (left / (rate > 0 ? rate : scene.real("feed.rate"))) / sim_rate;
           std::snprintf(line, sizeof line,
-                        "feeding %d/%d rods (%d in flight)  t = %.3f s  %.0f steps/s  feed ETA %s  KE/rod %.2e  max "
-                        "overlap/w %.1e",
-                        feeder.inserted(), total, rodsInFlight(w), w.time, steps_per_s, clock(eta).c_str(), pr.ke,
-                        stepper.lastStats().max_overlap);
+                        "feeding %d/%d rods at %.0f of %g rods/s (%d in flight)  t = %.3f s  %.0f steps/s  feed ETA %s  "
+                        "KE/rod %.2e  max overlap/w %.1e",
+                        feeder.inserted(), total, rate, scene.real("feed.rate"), rodsInFlight(w), w.time, steps_per_s,
+                        clock(eta).c_str(), pr.ke, stepper.lastStats().max_overlap);
         } else if (pr.landed_time < 0) {
           std::snprintf(line, sizeof line,
                         "landing: %d of %d rods in flight  t = %.3f s (%.2f s after the last insertion, deadline %.2f s)"
@@ -574,7 +592,12 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   if (res.signal == 0) {
     stepper.syncWorld();
     res.settlement = settlementOf(scene, pr, w, stop);
+    res.feed_rate = achievedRate();
+    res.feed_rate_requested = scene.real("feed.rate");
+    res.count = total;
+    res.feed_seconds = pr.feed_end_time >= 0 ? pr.feed_end_time : w.time;
     out.writeFinal(w, stop, wall_now(), res.settlement);
+    out.setFeedRate(scene.real("feed.rate"), res.feed_rate);
   }
   checkpoint();  // the end, or the interruption
   out.close();

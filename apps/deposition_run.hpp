@@ -41,6 +41,10 @@ struct DepositionResult {
   double area_fraction = 0;  // of the bulk, see docs/output.md
   std::string run_file, xdmf_file, picture_file;
   Settlement settlement;  // of the final state (when it ran to its stop)
+  double feed_rate = 0;     // rods inserted per simulated second over the feed (the band may limit it)
+  double feed_rate_requested = 0;  // feed.rate
+  int count = 0;                   // particles.count
+  double feed_seconds = 0;  // simulated time of the feed (to the last insertion, or to the end)
 };
 
 // Seconds after the last insertion by which every rod should have landed: twice the fall from

@@ -46,6 +46,8 @@ int report(const rods::DepositionResult& r, const std::string& run) {
     std::printf("NOT SETTLED: %d rods in flight, KE fell %.2f of %g decades: the final state is not a packing "
                 "(raise stop.max_relax_time and continue with: rods resume %s)\n",
                 r.settlement.rods_in_flight, r.settlement.ke_decades, r.settlement.ke_orders, run.c_str());
+  std::printf("feed: %d of %d rods in %.3f s, %.0f rods/s (feed.rate asks %g)\n", r.inserted, r.count, r.feed_seconds,
+              r.feed_rate, r.feed_rate_requested);
   std::printf("%d rods, %llu steps, %.3f s simulated in %.1f s wall (%.3g particle-steps/s on average)\n",
               r.inserted, static_cast<unsigned long long>(r.steps), r.sim_time, r.wall_seconds,
               double(r.steps) * r.inserted / 2 / std::max(r.wall_seconds, 1e-9));

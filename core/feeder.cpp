@@ -1,5 +1,6 @@
 #include "feeder.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -38,14 +39,31 @@ double Feeder::insertionHeight(const World& w) const {
   return std::min(depositTop(w) + spec_.drop_height * d + 0.5 * d, spec_.box_height - 0.5 * d);
 }
 
+void Feeder::gatherNeighbours(const World& w, double y_low, double y_high) const {
+  const ParticleStore& p = w.particles;
+  reach_.resize(w.shapes.size());
+  for (std::size_t k = 0; k < w.shapes.size(); ++k) reach_[k] = w.shapes[k].boundingRadius();
+  neighbours_.clear();
+  for (int i = 0; i < p.first_mobile; ++i) neighbours_.push_back(i);  // the walls: always tested
+  // A rod whose centre is farther in y than any candidate's reach plus its own cannot touch one
+  // (fits() would skip it): 1 w more than that, to be safe from rounding.
+  double mobile_reach = 0;
+  for (int i = p.first_mobile; i < p.size(); ++i) mobile_reach = std::max(mobile_reach, reach_[p.shape[i]]);
+  const double margin = 0.5 * (spec_.aspect_ratio - 1.0) + mobile_reach + 0.55 + 1.0;
+  const double lo = y_low - margin, hi = y_high + margin;
+  const std::vector<double>& y = p.y[0];
+  for (int i = p.first_mobile; i < p.size(); ++i)
+    if (y[i] >= lo && y[i] <= hi) neighbours_.push_back(i);
+}
+
 bool Feeder::fits(const World& w, const Vec2& p0, const Vec2& p1) const {
   const ParticleStore& p = w.particles;
   const Vec2 mid = 0.5 * (p0 + p1);
   const double half = 0.5 * (p1 - p0).norm();
-  for (int i = 0; i < p.size(); ++i) {  // the walls too: a long rod fed low could cut the floor
+  for (const int i : neighbours_) {  // the walls too: a long rod fed low could cut the floor
     const Shape& s = w.shapes[p.shape[i]];
     const Vec2 c = p.position(i);
-    const double other_half = s.boundingRadius() - s.radius;
+    const double other_half = reach_[p.shape[i]] - s.radius;
     if ((c - mid).norm() > half + other_half + 0.5 + s.radius + 0.05) continue;
     const double a = p.th[0][i];
     const Vec2 u(std::cos(a), std::sin(a));
@@ -61,8 +79,14 @@ int Feeder::feed(World& w, double t) {
   const double half = 0.5 * (d - 1.0);
   const int due = std::min(spec_.count, static_cast<int>(std::floor(t * spec_.rate)) + 1);
   int added = 0;
+  double gathered_for = NAN;  // the insertion line the neighbour list was gathered for
   while (inserted_ < due) {
     const double base = insertionHeight(w);
+    const double top = std::min(base + d, spec_.box_height - 0.5 * d);
+    if (!(base == gathered_for)) {
+      gatherNeighbours(w, std::min(base, top), std::max(base, top));
+      gathered_for = base;
+    }
     bool placed = false;
     for (int attempt = 0; attempt < 20 && !placed; ++attempt) {
       // Every draw is taken in the same order whatever happens, so the run is reproducible.
@@ -76,6 +100,7 @@ int Feeder::feed(World& w, double t) {
       const Vec2 c(x, y), u(std::cos(angle) * half, std::sin(angle) * half);
       if (!fits(w, c - u, c + u)) continue;
       w.addParticle(shape_, c, angle, speed * Vec2(std::cos(dir), std::sin(dir)), spin);
+      neighbours_.push_back(w.particles.size() - 1);  // the next rod of this call must miss it too
       placed = true;
     }
     if (!placed) break;

@@ -240,6 +240,11 @@ void RunFile::flush() {
   file_.flush();
 }
 
+void RunFile::setFeedRate(double requested, double achieved) {
+  file_.setAttribute("/final", "feed_rate_requested", requested);
+  file_.setAttribute("/final", "feed_rate_achieved", achieved);
+}
+
 void RunFile::close() {
   writePendingSeries();
   file_.close();

@@ -78,6 +78,9 @@ class RunFile {
   void appendSeries(const SeriesRow& row);
   // The final state with its contacts (world.contacts must be current) and the stop reason.
   void writeFinal(const World& w, const std::string& stop_reason, double wall_seconds, const Settlement& settlement);
+  // The feed rate asked for and the one achieved (rods per simulated second): attributes
+  // feed_rate_requested and feed_rate_achieved of /final.
+  void setFeedRate(double requested, double achieved);
   void flush();
   // Writes what is buffered and closes the file, checking every step; throws naming the problem.
   void close();
