@@ -16,12 +16,19 @@
 #include "run_lock.hpp"
 #include "scene_config.hpp"
 #include "state_hash.hpp"
+#include "stop_signals.hpp"
 
 namespace rods {
 
 using analysis::Packing;
 
 namespace {
+
+// A stop signal between the steps of an analysis ends it there, with nothing (more) written.
+void throwIfStopRequested(const char* where) {
+  if (const int sig = stopRequested())
+    throw Interrupted(sig, std::string("analysis stopped ") + where + "; the run file is as it was");
+}
 
 // A foreign HDF5 file (or a checkpoint) is told apart from a run that did not finish.
 void requireRunFile(const h5::File& f, const std::string& path) {
@@ -311,6 +318,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
     // Stored at once (minutes of simulation), before the analysis that may still fail.
     const std::uint64_t bytes = 8 * (4 * std::uint64_t(p.rodCount()) + 5 * std::uint64_t(p.contactCount())) + 65536;
     requireRoomToRewrite(path, bytes);
+    throwIfStopRequested("before storing the averaged packing");
     RunFile::rewriteGroups(path, {kStoredPacking},
                            [&](h5::File& f) { writeStoredPacking(f, p, report, final_hash); },
                            [&](const h5::File& f) {
@@ -427,6 +435,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   };
   // The previous analysis (or none) stays until this one is complete and checked.
   requireRoomToRewrite(path, bytes);
+  throwIfStopRequested("before writing /analysis");
   RunFile::rewriteGroups(path, {"/analysis"}, write, [&](const h5::File& f) {
     if (f.attributeInt("/analysis", "rods") != p.rodCount() ||
         f.length("/analysis/particle_stress/phi") != r.particle_stress.sigma.size())

@@ -369,9 +369,19 @@ std::string stepLimitStop(const SceneConfig& scene, const World& w) {
   return {};
 }
 
-// Why a run in this state stops under these settings (empty: it goes on).
+std::uint64_t stepsOf(double seconds, double dt) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(seconds / dt)));
+}
+
+std::uint64_t seriesEvery(const SceneConfig& scene) {
+  return stepsOf(scene.real("output.series_interval"), scene.real("integration.dt"));
+}
+
+// Why a run in this state stops under these settings (empty: it goes on), judged as the loop
+// judges it: the relaxation rules at series rows only, the step limit at every step. (A checkpoint
+// is taken after the step's series row, so its progress is that row's.)
 std::string stopReasonAt(const SceneConfig& scene, const RunProgress& pr, const World& w) {
-  const std::string r = relaxationStop(scene, pr, w);
+  const std::string r = w.step % seriesEvery(scene) == 0 ? relaxationStop(scene, pr, w) : std::string();
   return r.empty() ? stepLimitStop(scene, w) : r;
 }
 
@@ -405,11 +415,8 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
 
   const int total = static_cast<int>(scene.integer("particles.count"));
   const double dt = w.params.dt;
-  const auto steps_of = [&](double seconds) {
-    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(seconds / dt)));
-  };
-  const std::uint64_t series_every = steps_of(scene.real("output.series_interval"));
-  const std::uint64_t snapshot_every = steps_of(scene.real("output.snapshot_interval"));
+  const std::uint64_t series_every = seriesEvery(scene);
+  const std::uint64_t snapshot_every = stepsOf(scene.real("output.snapshot_interval"), dt);
   const double progress_every = scene.real("output.progress_interval");
   const double orders = scene.real("stop.ke_orders");
   const double landing_deadline = landingDeadline(scene);
@@ -448,12 +455,21 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   // A run file written on a full disk is damaged (HDF5 leaves half-written metadata), so the run
   // stops while a snapshot, the series and two checkpoints still fit beside it.
   const auto lowOnRoom = [&]() -> std::string {
-    const std::uint64_t snapshot = 64 * std::uint64_t(w.particles.size()) + 65536;
-    const std::uint64_t needed = 2 * checkpointBytes(w) + snapshot + 262144;
-    const std::uint64_t room = roomFor(s.out_dir);
-    if (room >= needed) return {};
-    return "the disk holding " + s.out_dir + " is nearly full: " + megabytes(room) + " free, less than the " +
-           megabytes(needed) + " the run needs to keep writing safely";
+    const std::uint64_t snapshot = 64 * std::uint64_t(w.particles.size()) + 65536, margin = 262144;
+    const std::uint64_t checkpoint_size = checkpointBytes(w);
+    const std::uint64_t needed = 2 * checkpoint_size + snapshot + margin;
+    const std::uint64_t free = freeSpace(s.out_dir);
+    if (free < needed)
+      return "the disk holding " + s.out_dir + " is nearly full: " + megabytes(free) + " free, less than the " +
+             megabytes(needed) + " the run needs to keep writing safely";
+    // A file size limit (ulimit -f) caps each file: the run file must still grow by a snapshot.
+    const std::uint64_t limit = fileSizeLimit();
+    std::error_code ec;
+    const std::uint64_t run_size = std::filesystem::file_size(out.path(), ec);
+    if (limit != UINT64_MAX && (run_size + snapshot + margin > limit || checkpoint_size + margin > limit))
+      return "the run file " + out.path() + " (" + megabytes(run_size) + ") is near this process's file size "
+             "limit (ulimit -f) of " + megabytes(limit);
+    return {};
   };
   const auto checkpoint = [&] {
     out.flush();
@@ -481,8 +497,9 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
     return RunUnstable(msg);
   };
 
-  // A resumed run may already be at its (raised or unchanged) step limit: no step is taken.
-  std::string stop = stepLimitStop(scene, w);
+  // A resumed run may already be at its stop (a checkpoint taken at the stop step, then a crash
+  // before the final state was written; or a step limit it reached): no step is taken.
+  std::string stop = stopReasonAt(scene, pr, w);
   if (fresh) out.writeSnapshot(w);
   keepGood();
   const StopSignals signals;
@@ -547,7 +564,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
       if (const std::string why = lowOnRoom(); !why.empty() && stop.empty()) {
         checkpoint();  // while it still fits: the run file stays whole, the run resumes from here
         throw NoSpace(why + "; stopped at step " + std::to_string(w.step) + " with checkpoint " +
-                      res.checkpoint_file + ". Free some space, then: rods resume " + s.out_dir);
+                      res.checkpoint_file + ". Free some space (or raise the limit), then: rods resume " + s.out_dir);
       }
     }
     if (stop.empty()) stop = stepLimitStop(scene, w);
@@ -711,11 +728,21 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
   }
   const std::string run_path = run_dir + "/run.h5";
   std::string run_id, run_problem, run_version, final_hash;
+  Settlement final_settlement;
   try {
     const h5::File f(run_path, h5::File::ReadOnly);
     run_id = f.attributeText("/", "run_id");
     run_version = f.attributeText("/", "version");
-    if (f.exists("/final")) final_hash = f.attributeText("/final", "state_hash");
+    if (f.exists("/final")) {
+      final_hash = f.attributeText("/final", "state_hash");
+      try {  // runs before rods 0.6.0 do not say
+        final_settlement.settled = f.attributeInt("/final", "settled") != 0;
+        final_settlement.rods_in_flight = static_cast<int>(f.attributeInt("/final", "rods_in_flight"));
+        final_settlement.ke_decades = f.attributeReal("/final", "ke_decades");
+        final_settlement.ke_orders = f.attributeReal("/final", "ke_orders");
+      } catch (const std::exception&) {
+      }
+    }
   } catch (const std::exception& e) {
     run_problem = e.what();
   }
@@ -764,6 +791,7 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
     if (!why.empty()) {
       DepositionResult res;
       res.already_finished = true;
+      res.settlement = final_settlement;
       res.stop_reason = why;
       res.checkpoint_file = used;
       res.steps = ck->world.step;
@@ -785,8 +813,8 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
       requireRoomToRewrite(run_path, 0);  // the copy holds at most what the old file holds
       const std::string lost = RunFile::rebuildForResume(run_path, s.progress.series_rows, s.progress.snapshots);
       if (!lost.empty())
-        std::fprintf(stderr, "rods: warning: %s was damaged by the interruption; not recovered: %s (the old file is "
-                     "kept as %s.damaged)\n", run_path.c_str(), lost.c_str(), run_path.c_str());
+        std::fprintf(stderr, "rods: warning: %s was damaged by the interruption; not recovered: %s\n",
+                     run_path.c_str(), lost.c_str());
     } catch (const RunFileUnreadable& e) {
       run_problem = e.what();
     }
@@ -794,12 +822,18 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
   }
   if (!out) {
     // The simulation state is safe in the checkpoint; the damaged file keeps what it holds.
-    const std::string aside = run_path + ".damaged-step" + std::to_string(s.world.step);
-    std::error_code ec;
-    fs::rename(run_path, aside, ec);
+    std::string moved;
+    if (fs::exists(run_path)) {
+      const std::string aside = unusedName(run_path + ".damaged-step" + std::to_string(s.world.step));
+      std::error_code ec;
+      fs::rename(run_path, aside, ec);
+      if (ec)
+        throw std::runtime_error("run file " + run_path + " is unusable (" + run_problem + ") and cannot be moved "
+                                 "aside to " + aside + " (" + ec.message() + "); nothing was changed");
+      moved = "; moved to " + aside;
+    }
     std::fprintf(stderr, "rods: warning: run file unusable (%s)%s; a new run file continues from step %llu\n",
-                 run_problem.c_str(), ec ? "" : ("; moved to " + aside).c_str(),
-                 static_cast<unsigned long long>(s.world.step));
+                 run_problem.c_str(), moved.c_str(), static_cast<unsigned long long>(s.world.step));
     s.progress.series_rows = s.progress.snapshots = 0;
     out = std::make_unique<RunFile>(run_path, scene, s.progress.run_id);
   }

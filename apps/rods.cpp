@@ -29,11 +29,12 @@ constexpr int kExitNotSettled = 5;
 // Prints the outcome; an interrupted run exits with 128 + the signal, as shells expect.
 int report(const rods::DepositionResult& r, const std::string& run) {
   if (r.already_finished) {
-    std::printf("%s is finished (step %llu, t = %.4f s, %d rods): %s; nothing was changed. To continue it, raise "
+    std::printf("%s is finished (step %llu, t = %.4f s, %d rods): %s; %snothing was changed. To continue it, raise "
                 "the stop setting that ended it (for example --set stop.max_relax_time=..., stop.ke_orders=... or "
                 "stop.max_steps=...)\n",
-                run.c_str(), static_cast<unsigned long long>(r.steps), r.sim_time, r.inserted, r.stop_reason.c_str());
-    return 0;
+                run.c_str(), static_cast<unsigned long long>(r.steps), r.sim_time, r.inserted, r.stop_reason.c_str(),
+                r.settlement.settled ? "" : (r.settlement.describe() + "; ").c_str());
+    return r.settlement.settled ? 0 : kExitNotSettled;
   }
   if (r.signal) {
     std::printf("interrupted (signal %d) at step %llu, t = %.4f s: checkpoint %s\n"
@@ -135,6 +136,8 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
       std::fflush(stdout);
     }
     started = std::chrono::steady_clock::now();
+    if (const int sig = signals.received())
+      throw rods::Interrupted(sig, "stopped before " + path + "; the runs before it are analysed");
     const rods::AnalyzeSummary s = rods::analyzeRunFile(path, {}, request);
     if (!s.not_settled.empty())
       std::fprintf(stderr, "rods: warning: %s did not settle (%s): its measurements describe a deposit still in "

@@ -25,25 +25,25 @@ std::string megabytes(std::uint64_t bytes) {
   return b;
 }
 
-std::uint64_t roomFor(const std::string& folder) {
-  std::uint64_t room = UINT64_MAX;
+std::uint64_t freeSpace(const std::string& folder) {
   struct statvfs fs {};
-  if (::statvfs(folder.c_str(), &fs) == 0) room = std::uint64_t(fs.f_bavail) * std::uint64_t(fs.f_frsize);
+  if (::statvfs(folder.c_str(), &fs) != 0) return UINT64_MAX;
+  return std::uint64_t(fs.f_bavail) * std::uint64_t(fs.f_frsize);
+}
+
+std::uint64_t fileSizeLimit() {
   struct rlimit lim {};
-  if (::getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY)
-    room = std::min<std::uint64_t>(room, lim.rlim_cur);
-  return room;
+  if (::getrlimit(RLIMIT_FSIZE, &lim) != 0 || lim.rlim_cur == RLIM_INFINITY) return UINT64_MAX;
+  return lim.rlim_cur;
 }
 
 void requireRoom(const std::string& folder, std::uint64_t bytes, const std::string& what) {
   const std::uint64_t needed = bytes + bytes / 20 + 262144;
-  struct rlimit lim {};
-  if (::getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY && needed > lim.rlim_cur)
+  const std::uint64_t limit = fileSizeLimit();
+  if (needed > limit)
     throw NoSpace(what + " needs about " + megabytes(needed) + ", more than this process's file size limit "
-                  "(ulimit -f) of " + megabytes(lim.rlim_cur) + "; nothing was changed");
-  struct statvfs fs {};
-  if (::statvfs(folder.c_str(), &fs) != 0) return;  // cannot tell: the writes themselves are checked
-  const std::uint64_t free = std::uint64_t(fs.f_bavail) * std::uint64_t(fs.f_frsize);
+                  "(ulimit -f) of " + megabytes(limit) + "; nothing was changed");
+  const std::uint64_t free = freeSpace(folder);  // UINT64_MAX: cannot tell (the writes are checked)
   if (needed > free)
     throw NoSpace("no space left on device for " + what + ": needs about " + megabytes(needed) + ", " + folder +
                   " has " + megabytes(free) + " free; nothing was changed (free some space and run the same "
@@ -72,7 +72,13 @@ void replaceWith(const std::string& fresh, const std::string& target) {
   syncFile(fresh);
   if (std::rename(fresh.c_str(), target.c_str()) != 0)
     throw std::runtime_error("cannot rename '" + fresh + "' to '" + target + "': " + std::strerror(errno));
-  syncFolder(parentFolder(target));
+  try {
+    syncFolder(parentFolder(target));
+  } catch (const std::exception& e) {
+    // The new file is in place and complete; only the rename's durability across a power cut is
+    // in doubt, which is no reason to call the write failed.
+    std::fprintf(stderr, "rods: warning: %s is in place, but %s\n", target.c_str(), e.what());
+  }
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {

@@ -13,9 +13,13 @@ struct NoSpace : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Bytes a new file in `folder` may take: the free space of its file system (for unprivileged
-// users) and this process's file size limit (ulimit -f), whichever is smaller.
-std::uint64_t roomFor(const std::string& folder);
+// Free bytes of the file system holding `folder`, for unprivileged users (UINT64_MAX when it
+// cannot be told). Quotas are not seen: on a quota-limited file system the writes themselves
+// fail, and are checked.
+std::uint64_t freeSpace(const std::string& folder);
+
+// The largest size any one file of this process may reach (ulimit -f; UINT64_MAX: none).
+std::uint64_t fileSizeLimit();
 
 // Throws NoSpace ("no space left on device for WHAT: needs about N MB, FOLDER has M MB free")
 // when fewer than `bytes` (plus a margin of 256 kB and 5 %) fit in `folder`.

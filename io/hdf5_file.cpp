@@ -64,7 +64,8 @@ void File::fail(const std::string& what, const std::string& object) const {
 
 void File::failWrite(const std::string& what, const std::string& object) const {
   write_failed = true;
-  fail(what + " (disk full or not writable?)", object);
+  throw WriteError("HDF5 file '" + path_ + "': " + what + " (disk full or not writable?)" +
+                   (object.empty() ? "" : " '" + object + "'"));
 }
 
 void File::flush() {

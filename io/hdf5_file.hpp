@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,12 @@ template <> inline hid_t memoryType<std::uint32_t>() { return H5T_NATIVE_UINT32;
 template <> inline hid_t fileType<std::uint32_t>() { return H5T_STD_U32LE; }
 template <> inline hid_t memoryType<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 template <> inline hid_t fileType<std::uint64_t>() { return H5T_STD_U64LE; }
+
+// A write, flush or close that failed (a full disk, a file size limit, a read-only file), as
+// opposed to a read of a missing or damaged object (std::runtime_error).
+struct WriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // Whether any write, flush or close of an HDF5 file failed in this process. After such a failure
 // HDF5's own shutdown at exit would touch the half-written state and crash, so it is skipped.

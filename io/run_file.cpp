@@ -55,13 +55,20 @@ RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path
   file_.flush();
 }
 
+std::string unusedName(const std::string& base) {
+  std::error_code ec;
+  if (!std::filesystem::exists(base, ec)) return base;
+  for (int k = 2;; ++k) {
+    const std::string name = base + "." + std::to_string(k);
+    if (!std::filesystem::exists(name, ec)) return name;
+  }
+}
+
 std::string RunFile::rebuildForResume(const std::string& path, std::size_t series_rows, std::size_t snapshots) {
   namespace fs = std::filesystem;
   const std::string tmp = path + ".rebuild";
   std::error_code ec;
   fs::remove(tmp, ec);  // left by a killed rebuild (the caller holds the run folder's lock)
-  const std::string folder = parentFolder(path);
-  const std::uint64_t old_size = fs::file_size(path, ec);
   std::string lost;
   try {
     std::size_t copied_snapshots = 0;
@@ -84,8 +91,11 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
         try {
           fresh.copyFrom(*old, name);
           ++copied_snapshots;
+        } catch (const h5::WriteError&) {
+          throw;  // the disk, not the old file: nothing is replaced
         } catch (const std::exception& e) {
           lost = "snapshots from " + std::string(name) + " on (" + e.what() + ")";
+          if (fresh.exists(name)) fresh.remove(name);  // the part copied before the damage
         }
       }
       std::vector<std::vector<double>> columns;
@@ -107,10 +117,6 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
       for (std::size_t k = 0; k < columns.size(); ++k) fresh.appendReal(std::string("/series/") + names[k], columns[k]);
       fresh.close();
     }
-    // A copy that failed for lack of room looks like a damaged old file; tell them apart.
-    if (!lost.empty() && roomFor(folder) < old_size + 262144)
-      throw NoSpace("no space left on device for rebuilding " + path + " to resume (" + lost + "); " + folder +
-                    " has " + megabytes(roomFor(folder)) + " free; nothing was changed");
     {
       const h5::File check(tmp, h5::File::ReadOnly);
       const std::size_t rows = check.exists("/series/time") ? check.length("/series/time") : 0;
@@ -121,10 +127,14 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
                                  std::to_string(copied_snapshots) + " were written");
     }
     if (!lost.empty()) {
-      // Keep what it holds: a second name for the old file, which takes no room.
-      fs::remove(path + ".damaged", ec);
-      fs::create_hard_link(path, path + ".damaged", ec);
-      if (ec) lost += " (could not keep a copy as " + path + ".damaged: " + ec.message() + ")";
+      // Keep what it holds under a name of its own (a second name for the old file, which takes
+      // no room); without it the old file is not replaced.
+      const std::string kept = unusedName(path + ".damaged");
+      fs::create_hard_link(path, kept, ec);
+      if (ec)
+        throw std::runtime_error("cannot keep the damaged run file " + path + " as " + kept + " (" + ec.message() +
+                                 "), so it is not replaced; copy it aside and resume again");
+      lost += "; the old file is kept as " + kept;
     }
     replaceWith(tmp, path);
   } catch (...) {

@@ -44,6 +44,9 @@ struct RunFileUnreadable : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// `base` if no file has that name, else the first free `base.2`, `base.3`, ...
+std::string unusedName(const std::string& base);
+
 // Throws NoSpace unless a copy of the run file plus `extra_bytes` fits beside it.
 void requireRoomToRewrite(const std::string& path, std::uint64_t extra_bytes);
 
@@ -60,7 +63,7 @@ class RunFile {
   // metadata, so nothing is modified in place: the copy is written next to it, checked (every
   // write, the close, its row and snapshot counts), fsynced and only then renamed over it.
   // Returns what could not be copied (empty: all of it; otherwise the old file is kept as
-  // PATH.damaged). Throws RunFileUnreadable if the old file cannot be opened at all, NoSpace or
+  // PATH.damaged, or PATH.damaged.2, ... if that name is taken: earlier ones are never replaced). Throws RunFileUnreadable if the old file cannot be opened at all, NoSpace or
   // std::runtime_error when the copy cannot be written (then the old file is untouched). The
   // caller checks the room first (requireRoom: the copy takes at most the old file's size).
   static std::string rebuildForResume(const std::string& path, std::size_t series_rows, std::size_t snapshots);

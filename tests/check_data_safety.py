@@ -177,10 +177,10 @@ with h5py.File(os.path.join(d, "run.h5"), "r") as f:
 print("4. deposit refuses an existing run; --overwrite replaces all of it")
 
 # 5. Resume of a finished run changes nothing (three times); a step limit below the run's step is refused.
-for _ in range(3):
-    p = run(["resume", whole, "--quiet"])
-    assert "is finished" in p.stdout and "nothing was changed" in p.stdout, p.stdout
-assert run(["resume", whole, "--set", "stop.max_steps=100000"]).stdout.count("is finished") == 1
+for _ in range(3):  # exit 5 as the deposit's: it is finished, but not settled
+    p = run(["resume", whole, "--quiet"], check=CUT)
+    assert "is finished" in p.stdout and "not settled" in p.stdout and "nothing was changed" in p.stdout, p.stdout
+assert run(["resume", whole, "--set", "stop.max_steps=100000"], check=CUT).stdout.count("is finished") == 1
 p = run(["resume", whole, "--set", "stop.max_steps=50000"], check=2)
 assert "stop.max_steps = 50000 is below the step the run has reached, 100000" in p.stderr, p.stderr
 assert folder_state(whole) == before
@@ -194,13 +194,16 @@ run(["analyze", d, "--average", "0"])
 took = time.time() - t0
 rng = random.Random(3)
 kills = mid_write = 0
+rewrite = os.path.join(d, "run.h5.rewrite")
 while mid_write < 3 and kills < 60:  # until three kills landed while the new file was being written
+    if os.path.exists(rewrite):
+        os.remove(rewrite)  # so that one found after the kill was this kill's (analyze removes stale ones too)
     a = start(["analyze", d, "--average", "0"])
     time.sleep(rng.uniform(0.2, 1.0) * took)
     a.kill()
     a.wait()
     kills += 1
-    mid_write += os.path.exists(os.path.join(d, "run.h5.rewrite"))
+    mid_write += os.path.exists(rewrite)
     with h5py.File(os.path.join(d, "run.h5"), "r") as f:
         assert f["/final"].attrs["state_hash"] == reference[0]
         assert int(f["/analysis"].attrs["rods"]) == 40
@@ -220,11 +223,13 @@ assert md5(os.path.join(d, "run.h5")) == state
 print("6. kill -9 during analyze (%d kills, %d during the write) and SIGINT: the previous analysis intact"
       % (kills, mid_write))
 
-# 7. A full disk, as a file size limit (no privileges needed).
+# 7. A full disk, as a file size limit (no privileges needed). The deposit sees the run file near
+# the limit and stops with a checkpoint while both still fit (write failures themselves are
+# tested in-process by test_durable_writes).
 d = os.path.join(work, "full-limit")
 p = run(["deposit", scene, "--out", d, "--threads", "1", "--quiet"] + OUT, check=None, limit=400_000)
-assert p.returncode in (1, 3), (p.returncode, p.stderr)  # an error, never a crash (-11) or signal
-assert "file size limit" in p.stderr or "disk" in p.stderr, p.stderr
+assert p.returncode == 1, (p.returncode, p.stderr)  # an error, never a crash (-11) or signal
+assert "is near this process's file size limit (ulimit -f)" in p.stderr and "rods resume " + d in p.stderr, p.stderr
 newest = os.path.join(d, "checkpoints", checkpoints(d)[-1])
 assert "continue from it with" in run(["info", newest]).stdout
 with h5py.File(os.path.join(d, "run.h5"), "r") as f:
@@ -242,6 +247,34 @@ p = run(["analyze", d, "--average", "0"], check=None, limit=os.path.getsize(os.p
 assert p.returncode == 1 and "file size limit" in p.stderr, (p.returncode, p.stderr)
 assert folder_state(d) == before
 print("7. file size limit during deposit, resume and analyze: files intact, run resumed bit-identical")
+
+# 7b. A snapshot damaged inside the run file: resume keeps the old file under a name of its own
+# (never replacing an earlier one), says what was lost, and the run still ends bit-identical.
+def damage_snapshot(path, k):
+    with h5py.File(path, "r") as f:
+        ds = f["snapshots/%06d/position" % k]
+        offset, size = ds.id.get_chunk_info(0).byte_offset, ds.id.get_chunk_info(0).size
+    with open(path, "r+b") as f:
+        f.seek(offset)
+        f.write(b"\xff" * size)  # the chunk no longer inflates
+
+
+d = os.path.join(work, "damaged-snapshot")
+p = start(["deposit", scene, "--out", d, "--threads", "1", "--quiet"] + OUT, env=STALL)
+wait_for(lambda: len([n for n in checkpoints(d) if n.endswith(".h5")]) >= 2, p, "two checkpoints")
+p.send_signal(signal.SIGINT)
+p.communicate(timeout=120)
+damage_snapshot(os.path.join(d, "run.h5"), 3)
+p = run(["resume", d, "--threads", "1", "--quiet"], check=CUT)
+assert "not recovered: snapshots from /snapshots/000003 on" in p.stderr, p.stderr
+assert "kept as " + os.path.join(d, "run.h5.damaged") in p.stderr, p.stderr
+assert final_hash(d) == reference
+first = md5(os.path.join(d, "run.h5.damaged"))
+damage_snapshot(os.path.join(d, "run.h5"), 1)
+p = run(["resume", d, "--threads", "1", "--quiet", "--set", "stop.max_steps=101000"], check=CUT)
+assert "kept as " + os.path.join(d, "run.h5.damaged.2") in p.stderr, p.stderr
+assert md5(os.path.join(d, "run.h5.damaged")) == first, "an earlier damaged file was replaced"
+print("7b. damaged snapshots: kept as run.h5.damaged and .damaged.2, the loss named, the run bit-identical")
 
 # 8. A real full disk: a small tmpfs, where this process may mount one (root, CAP_SYS_ADMIN).
 mnt = tempfile.mkdtemp(dir=work)

@@ -7,6 +7,7 @@
 
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -163,17 +164,34 @@ TEST_CASE("a group rewrite that fails keeps the old file; one that passes keeps 
   CHECK(f.exists("/series/time"));
 }
 
-TEST_CASE("an HDF5 write that fails is reported and remembered", "[durable]") {
+// Run alone, in a process of its own (the case below starts it): the failure flag is process-wide
+// and sticky, and the other cases set it.
+TEST_CASE("(child) an HDF5 write that fails", "[.][h5-child]") {
+  REQUIRE_FALSE(h5::writeFailed());  // a fresh process has had no failure yet
   const std::string dir = freshDir("h5");
   h5::File f(dir + "/x.h5", h5::File::Create);
   {
     const FileSizeLimit limit(8192);
-    CHECK_THROWS(([&] {
-      f.write("/big", std::vector<double>(100000, 2.0), 1, h5::Layout::Contiguous);
-      f.close();
-    }()));
+    CHECK_THROWS_AS(([&] {
+                      f.write("/big", std::vector<double>(100000, 2.0), 1, h5::Layout::Contiguous);  // 800 kB
+                      f.close();
+                    }()),
+                    h5::WriteError);
   }
   CHECK(h5::writeFailed());
+}
+
+TEST_CASE("an HDF5 write that fails is a WriteError, and is remembered; the process exits cleanly", "[durable]") {
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    execl("/proc/self/exe", "test_durable_writes", "[h5-child]", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  REQUIRE(waitpid(pid, &status, 0) == pid);
+  REQUIRE(WIFEXITED(status));        // no crash at exit after the failed write (HDF5's shutdown)
+  CHECK(WEXITSTATUS(status) == 0);   // and the child's checks passed
 }
 
 TEST_CASE("one process per run folder: a second lock is refused with the holder named", "[durable]") {
