@@ -46,8 +46,8 @@ d = os.path.join(work, "short-cap")
 p = run(["deposit", scene, "--out", d, "--threads", "1", "--quiet", "--set", "stop.max_relax_time=0.02"], 5)
 f = final(d)
 assert f["settled"] == 0 and f["ke_orders"] == 3.0 and f["ke_decades"] < 1.5, f
-# The cap counts from the landing: no run ends before its rods have reached the floor (under the
-# rule before rods 0.6.0 this one stopped at t = 0.04 s, in mid-air).
+# The cap counts from the landing: no run ends before its rods have reached the floor (the rule
+# before rods 0.6.0 counted it from the last insertion, at t = 0.02 s: mid-air).
 assert f["time"] >= FALL and "after the last rod landed" in f["stop_reason"], f
 m = re.search(r"NOT SETTLED: (\d+) rods in flight, KE fell ([0-9.]+) of 3 decades", p.stdout)
 assert m and int(m.group(1)) == f["rods_in_flight"], p.stdout
