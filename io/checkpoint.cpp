@@ -81,6 +81,26 @@ void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgre
                          const std::string& scene_toml);
 }  // namespace
 
+// The structure a complete checkpoint of w has: its attributes and every dataset's length.
+void verifyWritten(const std::string& path, const World& w) {
+  const h5::File f(path, h5::File::ReadOnly);
+  const auto n = static_cast<std::size_t>(w.particles.size()), m = w.contacts.size();
+  const auto expect = [&](const char* name, std::size_t length) {
+    if (f.length(name) != length)
+      throw CheckpointError("checkpoint '" + path + "': " + name + " holds " + std::to_string(f.length(name)) +
+                            " values where " + std::to_string(length) + " were written");
+  };
+  if (f.attributeText("/", "format") != kFormatName || f.attributeInt("/", "step") != static_cast<std::int64_t>(w.step) ||
+      f.attributeInt("/", "particles") != static_cast<std::int64_t>(n) || f.attributeText("/", "checksum").size() != 16)
+    throw CheckpointError("checkpoint '" + path + "': its attributes did not read back");
+  for (const char* name : {"/particles/id", "/particles/shape", "/particles/inv_mass", "/particles/inv_inertia",
+                           "/particles/mass", "/particles/contact_count"})
+    expect(name, n);
+  for (const char* name : {"/particles/x", "/particles/y", "/particles/theta"}) expect(name, kGearOrder * n);
+  for (const char* name : {"/contacts/key", "/contacts/a", "/contacts/b"}) expect(name, m);
+  expect("/contacts/values", kContactValues * m);
+}
+
 std::uint64_t checkpointBytes(const World& w) {
   const std::uint64_t per_particle = 4 + 4 + 3 * 8 + 3 * kGearOrder * 8 + 2 + 4;
   const std::uint64_t per_contact = 8 + 4 + 4 + kContactValues * 8;
@@ -92,10 +112,9 @@ void writeCheckpoint(const std::string& path, const World& w, const RunProgress&
   const std::string tmp = path + ".tmp";
   try {
     writeCheckpointFile(tmp, w, progress, scene_toml);
-    // Read it back: only a checkpoint that loads and passes its checksum replaces anything.
-    const Checkpoint back = readCheckpoint(tmp);
-    if (back.world.step != w.step || back.world.particles.size() != w.particles.size())
-      throw CheckpointError("checkpoint '" + tmp + "': read back a different state");
+    // Reopen it: only a complete file (every dataset whole, the checksum stored) replaces anything.
+    // (Decoding it all again would read the page cache, not the disk, at 2.5 times the write's cost.)
+    verifyWritten(tmp, w);
     replaceWith(tmp, path);
   } catch (const std::exception& e) {
     std::error_code ec;

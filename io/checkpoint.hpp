@@ -45,9 +45,9 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// `w.contacts` must be current (GraphStepper::syncWorld). Writes PATH.tmp,
-// reads it back (checksum), fsyncs and renames it into place; throws CheckpointError (with
-// nothing replaced) when any step fails.
+// `w.contacts` must be current (GraphStepper::syncWorld). Writes PATH.tmp (every write and the
+// close checked), reopens it to check that every dataset is whole, fsyncs and renames it into
+// place; throws CheckpointError (with nothing replaced) when any step fails.
 void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
                      const std::string& scene_toml);
 // About how many bytes the checkpoint of w takes.
