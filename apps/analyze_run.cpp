@@ -48,21 +48,6 @@ void requireRunFile(const h5::File& f, const std::string& path) {
   throw ConfigError("'" + path + "' is not a rods run file (its root has no attribute program = \"rods\")");
 }
 
-// /final's settlement as a sentence when it did not settle (runs before rods 0.6.0 do not say).
-std::string notSettled(const h5::File& f) {
-  try {
-    if (f.attributeInt("/final", "settled") != 0) return {};
-    Settlement st;
-    st.settled = false;
-    st.rods_in_flight = static_cast<int>(f.attributeInt("/final", "rods_in_flight"));
-    st.ke_decades = f.attributeReal("/final", "ke_decades");
-    st.ke_orders = f.attributeReal("/final", "ke_orders");
-    return st.describe();
-  } catch (const std::exception&) {
-    return {};
-  }
-}
-
 const h5::File& requireFinal(const h5::File& f, const std::string& path) {
   requireRunFile(f, path);
   if (!f.exists("/final"))
@@ -293,7 +278,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
       throw ConfigError(std::string(e.what()) + "; rods analyze takes a run file (RUN/run.h5) or a run folder");
     }
     requireFinal(*f, path);
-    not_settled = notSettled(*f);
+    if (const Settlement st = Settlement::of(*f); !st.settled) not_settled = st.describe();
   }
   AveragingReport report;
   Packing p;

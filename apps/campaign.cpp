@@ -25,6 +25,7 @@
 #include "analyze_run.hpp"
 #include "checkpoint.hpp"
 #include "hdf5_file.hpp"
+#include "run_file.hpp"
 #include "run_lock.hpp"
 #include "scene_config.hpp"
 #include "toml_parse.hpp"
@@ -546,7 +547,7 @@ RunResult readResult(const PlannedRun& r) {
   x.h_s_err = a("janssen_h_s_error");
   x.converged = f.attributeInt("/analysis", "janssen_converged") != 0;
   try { x.wall = f.attributeReal("/final", "wall_seconds"); } catch (const std::exception&) {}
-  try { x.settled = f.attributeInt("/final", "settled") != 0; } catch (const std::exception&) {}
+  x.settled = Settlement::of(f).settled;
   try {  // absent in analyses written before rods 0.5.0
     x.load_sigma_m = a("janssen_load_sigma_m");
     x.load_h_s = a("janssen_load_h_s");
@@ -654,8 +655,6 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
 // The campaign
 // ---------------------------------------------------------------------------------------------
 namespace {
-
-constexpr int kExitNotSettled = 5;  // rods deposit / resume: ran to its stop without settling
 
 struct Running {
   pid_t pid;

@@ -147,15 +147,15 @@ double insertionHeightAboveFloor(const SceneConfig& s) {
   if (s.text("feed.mode") == "drop") return (s.real("feed.drop_height") + 1.0) * d + 0.5 * d;  // above the deposit
   return s.real("feed.insert_height") > 0 ? s.real("feed.insert_height") : boxHeight(s) - d;
 }
+
+// Seconds a rod takes to fall from the insertion height.
+double fallTime(const SceneConfig& s) { return std::sqrt(2.0 * insertionHeightAboveFloor(s) / s.real("model.gravity")); }
 }  // namespace
 
-double landingDeadline(const SceneConfig& s) {
-  const double fall = std::sqrt(2.0 * insertionHeightAboveFloor(s) / s.real("model.gravity"));
-  return 2.0 * fall + 1.0;
-}
+double landingDeadline(const SceneConfig& s) { return 2.0 * fallTime(s) + 1.0; }
 
 std::string stopRuleSummary(const SceneConfig& s) {
-  const double fall = std::sqrt(2.0 * insertionHeightAboveFloor(s) / s.real("model.gravity"));
+  const double fall = fallTime(s);
   char m[400];
   std::snprintf(m, sizeof m,
                 "stop: once every rod has landed (touches something; a fall from the insertion height takes "
@@ -344,6 +344,11 @@ std::string deepestContact(World& w, GraphStepper& stepper, double limit) {
   return s;
 }
 
+// The kinetic-energy rule: KE/rod fell stop.ke_orders decades below its peak since the landing.
+bool keRuleMet(const SceneConfig& scene, const RunProgress& pr) {
+  return pr.ke_ref > 0 && pr.ke < pr.ke_ref * std::pow(10.0, -scene.real("stop.ke_orders"));
+}
+
 // The relaxation's end in this state under these settings (empty: not yet), judged on the
 // progress of the last series row: the kinetic-energy rule or the relaxation cap, both counted
 // from when the last rod landed.
@@ -351,7 +356,7 @@ std::string relaxationStop(const SceneConfig& scene, const RunProgress& pr, cons
   if (pr.landed_time < 0) return {};
   const double orders = scene.real("stop.ke_orders"), relax_cap = scene.real("stop.max_relax_time");
   char why[200];
-  if (pr.ke_ref > 0 && pr.ke < pr.ke_ref * std::pow(10.0, -orders)) {
+  if (keRuleMet(scene, pr)) {
     std::snprintf(why, sizeof why, "kinetic energy fell %g decades below its peak after the last rod landed", orders);
     return why;
   }
@@ -387,13 +392,13 @@ std::string stopReasonAt(const SceneConfig& scene, const RunProgress& pr, const 
 
 // Whether the final state is a packing: no rod in flight, and the KE rule met or at least half of
 // its decades reached (a cohesive packing that still rings counts; a deposit still falling not).
-Settlement settlementOf(const SceneConfig& scene, const RunProgress& pr, const World& w, const std::string& stop) {
+Settlement settlementOf(const SceneConfig& scene, const RunProgress& pr, const World& w) {
   Settlement st;
   st.rods_in_flight = rodsInFlight(w);
   st.ke_decades = keDecades(pr);
   st.ke_orders = scene.real("stop.ke_orders");
-  const bool ke_rule = stop.rfind("kinetic energy fell", 0) == 0;
-  st.settled = pr.landed_time >= 0 && st.rods_in_flight == 0 && (ke_rule || st.ke_decades >= 0.5 * st.ke_orders);
+  st.settled = pr.landed_time >= 0 && st.rods_in_flight == 0 &&
+               (keRuleMet(scene, pr) || st.ke_decades >= 0.5 * st.ke_orders);
   return st;
 }
 
@@ -519,15 +524,6 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
       throw unstable(e.what());
     }
     if (pr.feed_end_time < 0 && feeder.done()) pr.feed_end_time = w.time;
-    if (!rate_warned && pr.feed_end_time < 0 && w.step % series_every == 0 && w.time >= rate_check_time &&
-        achievedRate() < 0.9 * scene.real("feed.rate")) {
-      rate_warned = true;  // once per process: the band keeps limiting it
-      std::fprintf(stderr,
-                   "rods: warning: the feed is behind its schedule: %.0f rods/s of the %g requested (feed.rate) after "
-                   "%.2f s; the insertion band (one rod length above the insertion line) is full and rods wait for "
-                   "room. The feed takes longer; lower feed.rate to what the band admits\n",
-                   achievedRate(), scene.real("feed.rate"), w.time);
-    }
     if (stepper.lastStats().max_overlap > overlap_limit) throw unstable(deepestContact(w, stepper, overlap_limit));
 
     if (w.step % series_every == 0) {
@@ -547,6 +543,15 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
         row.kinetic_rotational = n > 0 ? an.kinetic_rotational / n : 0;
       }
       out.appendSeries(row);
+      if (!rate_warned && pr.feed_end_time < 0 && w.time >= rate_check_time &&
+          achievedRate() < 0.9 * scene.real("feed.rate")) {
+        rate_warned = true;  // once per process: the band keeps limiting it
+        std::fprintf(stderr,
+                     "rods: warning: the feed is behind its schedule: %.0f rods/s of the %g requested (feed.rate) after "
+                     "%.2f s; the insertion band (one rod length above the insertion line) is full and rods wait for "
+                     "room. The feed takes longer; lower feed.rate to what the band admits\n",
+                     achievedRate(), scene.real("feed.rate"), w.time);
+      }
       if (pr.feed_end_time >= 0 && pr.landed_time < 0) {
         // The clock starts when the deposit has received the last rod (or at the deadline, for
         // rods that never come to touch anything).
@@ -608,7 +613,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   if (!opt.quiet && tty) std::printf("\n");
   if (res.signal == 0) {
     stepper.syncWorld();
-    res.settlement = settlementOf(scene, pr, w, stop);
+    res.settlement = settlementOf(scene, pr, w);
     res.feed_rate = achievedRate();
     res.feed_rate_requested = scene.real("feed.rate");
     res.count = total;
@@ -735,13 +740,7 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
     run_version = f.attributeText("/", "version");
     if (f.exists("/final")) {
       final_hash = f.attributeText("/final", "state_hash");
-      try {  // runs before rods 0.6.0 do not say
-        final_settlement.settled = f.attributeInt("/final", "settled") != 0;
-        final_settlement.rods_in_flight = static_cast<int>(f.attributeInt("/final", "rods_in_flight"));
-        final_settlement.ke_decades = f.attributeReal("/final", "ke_decades");
-        final_settlement.ke_orders = f.attributeReal("/final", "ke_orders");
-      } catch (const std::exception&) {
-      }
+      final_settlement = Settlement::of(f);
     }
   } catch (const std::exception& e) {
     run_problem = e.what();

@@ -23,9 +23,6 @@
 
 namespace {
 
-// A run that ran to its stop without settling (rods in flight, KE far from the criterion).
-constexpr int kExitNotSettled = 5;
-
 // Prints the outcome; an interrupted run exits with 128 + the signal, as shells expect.
 int report(const rods::DepositionResult& r, const std::string& run) {
   if (r.already_finished) {
@@ -34,7 +31,7 @@ int report(const rods::DepositionResult& r, const std::string& run) {
                 "stop.max_steps=...)\n",
                 run.c_str(), static_cast<unsigned long long>(r.steps), r.sim_time, r.inserted, r.stop_reason.c_str(),
                 r.settlement.settled ? "" : (r.settlement.describe() + "; ").c_str());
-    return r.settlement.settled ? 0 : kExitNotSettled;
+    return r.settlement.settled ? 0 : rods::kExitNotSettled;
   }
   if (r.signal) {
     std::printf("interrupted (signal %d) at step %llu, t = %.4f s: checkpoint %s\n"
@@ -57,7 +54,7 @@ int report(const rods::DepositionResult& r, const std::string& run) {
               r.kinetic_energy_per_particle, r.area_fraction);
   std::printf("wrote %s, %s%s%s; checkpoint %s\n", r.run_file.c_str(), r.xdmf_file.c_str(),
               r.picture_file.empty() ? "" : ", ", r.picture_file.c_str(), r.checkpoint_file.c_str());
-  return r.settlement.settled ? 0 : kExitNotSettled;
+  return r.settlement.settled ? 0 : rods::kExitNotSettled;
 }
 
 int deposit(const std::optional<std::string>& scene_path, const std::vector<std::string>& sets, int threads,
@@ -223,23 +220,23 @@ int info(const std::string& path) {
 // run that did not settle, comes from report()).
 template <class Command>
 int run(const Command& command) {
+  const auto error = [](const std::exception& e, int status) {
+    std::cerr << "rods: error: " << e.what() << "\n";
+    return status;
+  };
   try {
     return command();
   } catch (const rods::Interrupted& e) {
     std::cerr << "rods: interrupted (signal " << e.signal << "): " << e.what() << "\n";
     return 128 + e.signal;
   } catch (const rods::RunUnstable& e) {
-    std::cerr << "rods: error: " << e.what() << "\n";
-    return 4;
+    return error(e, 4);
   } catch (const rods::CheckpointError& e) {
-    std::cerr << "rods: error: " << e.what() << "\n";
-    return 3;
+    return error(e, 3);
   } catch (const rods::ConfigError& e) {
-    std::cerr << "rods: error: " << e.what() << "\n";
-    return 2;
+    return error(e, 2);
   } catch (const std::exception& e) {
-    std::cerr << "rods: error: " << e.what() << "\n";
-    return 1;
+    return error(e, 1);
   }
 }
 

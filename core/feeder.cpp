@@ -39,7 +39,7 @@ double Feeder::insertionHeight(const World& w) const {
   return std::min(depositTop(w) + spec_.drop_height * d + 0.5 * d, spec_.box_height - 0.5 * d);
 }
 
-void Feeder::gatherNeighbours(const World& w, double y_low, double y_high) const {
+void Feeder::gatherNeighbours(const World& w, double y_low, double y_high) {
   const ParticleStore& p = w.particles;
   reach_.resize(w.shapes.size());
   for (std::size_t k = 0; k < w.shapes.size(); ++k) reach_[k] = w.shapes[k].boundingRadius();
@@ -56,7 +56,7 @@ void Feeder::gatherNeighbours(const World& w, double y_low, double y_high) const
     if (y[i] >= lo && y[i] <= hi) neighbours_.push_back(i);
 }
 
-bool Feeder::fits(const World& w, const Vec2& p0, const Vec2& p1) const {
+bool Feeder::fits(const World& w, const Vec2& p0, const Vec2& p1) {
   const ParticleStore& p = w.particles;
   const Vec2 mid = 0.5 * (p0 + p1);
   const double half = 0.5 * (p1 - p0).norm();

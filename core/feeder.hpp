@@ -51,12 +51,12 @@ class Feeder {
 
  private:
   // Whether a rod core p0-p1 overlaps none of neighbours_ (with 5 % of w to spare).
-  bool fits(const World& w, const Vec2& p0, const Vec2& p1) const;
+  bool fits(const World& w, const Vec2& p0, const Vec2& p1);
   // neighbours_: the walls and the rods whose centres lie within reach of heights y_low..y_high
   // (every other rod is too far for fits() to test); reach_: each shape's bounding radius.
-  void gatherNeighbours(const World& w, double y_low, double y_high) const;
-  mutable std::vector<int> neighbours_;
-  mutable std::vector<double> reach_;
+  void gatherNeighbours(const World& w, double y_low, double y_high);
+  std::vector<int> neighbours_;
+  std::vector<double> reach_;
   FeedSpec spec_;
   std::uint32_t shape_;
   Random rng_;

@@ -242,9 +242,7 @@ void File::copyAttributesFrom(const File& source, const std::string& object) {
   Handle to = openObject(file_.get(), object);
   if (!to.valid()) fail("no object", object);
   for (hsize_t k = 0; k < info.num_attrs; ++k) {
-    Handle a(H5Aopen_by_idx(from.get(), ".", H5_INDEX_CRT_ORDER, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    if (!a.valid())  // attribute creation order is not tracked by default: fall back to names
-      a = Handle(H5Aopen_by_idx(from.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    Handle a(H5Aopen_by_idx(from.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
     if (!a.valid()) source.fail("cannot open an attribute of", object);
     std::string name(static_cast<std::size_t>(std::max<ssize_t>(0, H5Aget_name(a.get(), 0, nullptr))), '\0');
     H5Aget_name(a.get(), name.size() + 1, name.data());

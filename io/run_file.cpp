@@ -72,6 +72,7 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
   std::string lost;
   try {
     std::size_t copied_snapshots = 0;
+    bool series_copied = false;
     {
       std::unique_ptr<const h5::File> old;
       try {
@@ -100,6 +101,7 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
       }
       std::vector<std::vector<double>> columns;
       std::vector<const char*> names;
+      series_copied = true;
       try {
         for (std::size_t k = 0; k < std::size(kSeries); ++k)
           if (k < kBaseSeries || old->exists(std::string("/series/") + kSeries[k])) names.push_back(kSeries[k]);
@@ -112,6 +114,7 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
       } catch (const std::exception& e) {
         lost += (lost.empty() ? "" : "; ") + std::string("the time series (") + e.what() + ")";
         columns.clear();
+        series_copied = false;
       }
       // Writing the copy is not allowed to fail: a failure here is the disk, not the old file.
       for (std::size_t k = 0; k < columns.size(); ++k) fresh.appendReal(std::string("/series/") + names[k], columns[k]);
@@ -121,7 +124,7 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
       const h5::File check(tmp, h5::File::ReadOnly);
       const std::size_t rows = check.exists("/series/time") ? check.length("/series/time") : 0;
       const std::size_t snaps = check.children("/snapshots").size();
-      if (snaps != copied_snapshots || (lost.find("time series") == std::string::npos && rows != series_rows))
+      if (snaps != copied_snapshots || (series_copied && rows != series_rows))
         throw std::runtime_error("the rebuilt copy " + tmp + " holds " + std::to_string(rows) + " series rows and " +
                                  std::to_string(snaps) + " snapshots where " + std::to_string(series_rows) + " and " +
                                  std::to_string(copied_snapshots) + " were written");
@@ -265,6 +268,19 @@ std::string Settlement::describe() const {
   std::snprintf(b, sizeof b, "%s: %d rods in flight, KE fell %.2f of %g decades", settled ? "settled" : "not settled",
                 rods_in_flight, ke_decades, ke_orders);
   return b;
+}
+
+Settlement Settlement::of(const h5::File& f) {
+  Settlement st;
+  try {
+    st.settled = f.attributeInt("/final", "settled") != 0;
+    st.rods_in_flight = static_cast<int>(f.attributeInt("/final", "rods_in_flight"));
+    st.ke_decades = f.attributeReal("/final", "ke_decades");
+    st.ke_orders = f.attributeReal("/final", "ke_orders");
+  } catch (const std::exception&) {
+    return Settlement{};
+  }
+  return st;
 }
 
 void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds,

@@ -37,7 +37,12 @@ struct Settlement {
   double ke_decades = 0;   // decades KE/rod fell below its peak after the landing
   double ke_orders = 0;    // decades the stop rule asked for
   std::string describe() const;  // "not settled: 661 rods in flight, KE fell 0.06 of 3 decades"
+  // /final's settlement in a run file; runs before rods 0.6.0 do not record one: settled.
+  static Settlement of(const h5::File& run_file);
 };
+
+// The exit status of `rods deposit` / `rods resume` for a run that ran to its stop unsettled.
+inline constexpr int kExitNotSettled = 5;
 
 // An existing run file that HDF5 cannot open (killed mid-write, truncated, not HDF5).
 struct RunFileUnreadable : std::runtime_error {

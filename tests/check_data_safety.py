@@ -22,6 +22,8 @@ import time
 import h5py
 import numpy as np
 
+from cli_checks import checkpoints, final_hash, same_output, wait_for
+
 rods, scene, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
@@ -63,33 +65,6 @@ def folder_state(d):
                 p = os.path.join(root, n)
                 out[os.path.relpath(p, d)] = md5(p)
     return out
-
-
-def final_hash(d):
-    with h5py.File(os.path.join(d, "run.h5"), "r") as f:
-        return f["/final"].attrs["state_hash"], int(f["/final"].attrs["step"])
-
-
-def same_output(a, b):
-    with h5py.File(os.path.join(a, "run.h5"), "r") as fa, h5py.File(os.path.join(b, "run.h5"), "r") as fb:
-        for s in ("time", "inserted", "kinetic_energy", "contacts", "max_overlap"):
-            assert np.array_equal(fa["series"][s][:], fb["series"][s][:]), s
-        assert sorted(fa["snapshots"]) == sorted(fb["snapshots"])
-        for s in fa["snapshots"]:
-            assert np.array_equal(fa["snapshots"][s]["position"][:], fb["snapshots"][s]["position"][:]), s
-
-
-def checkpoints(d):
-    c = os.path.join(d, "checkpoints")
-    return sorted(os.listdir(c)) if os.path.isdir(c) else []
-
-
-def wait_for(pred, proc, what, timeout=120):
-    t0 = time.time()
-    while not pred():
-        assert proc.poll() is None, f"ended before {what}: {proc.communicate()}"
-        assert time.time() - t0 < timeout, f"timed out waiting for {what}"
-        time.sleep(0.01)
 
 
 def mid_checkpoint(d):
