@@ -39,38 +39,86 @@ double Feeder::insertionHeight(const World& w) const {
   return std::min(depositTop(w) + spec_.drop_height * d + 0.5 * d, spec_.box_height - 0.5 * d);
 }
 
+int Feeder::columnOf(double x) const {
+  const int last = static_cast<int>(column_start_.size()) - 2;
+  return std::clamp(static_cast<int>(std::floor(x / column_width_)), 0, last);
+}
+
 void Feeder::gatherNeighbours(const World& w, double y_low, double y_high) {
   const ParticleStore& p = w.particles;
-  reach_.resize(w.shapes.size());
-  for (std::size_t k = 0; k < w.shapes.size(); ++k) reach_[k] = w.shapes[k].boundingRadius();
-  neighbours_.clear();
-  for (int i = 0; i < p.first_mobile; ++i) neighbours_.push_back(i);  // the walls: always tested
+  if (reach_.size() != w.shapes.size() || reach_known_for_ != p.size()) {
+    reach_.resize(w.shapes.size());
+    for (std::size_t k = 0; k < w.shapes.size(); ++k) reach_[k] = w.shapes[k].boundingRadius();
+      double mobile_reach = 0;
+    for (int i = p.first_mobile; i < p.size(); ++i) mobile_reach = std::max(mobile_reach, reach_[p.shape[i]]);
+    mobile_reach_ = mobile_reach;
+    reach_known_for_ = p.size();
+  }
+  walls_.clear();
+  for (int i = 0; i < p.first_mobile; ++i) walls_.push_back(i);  // always tested: a long rod fed low could cut the floor
+  wall_ends_.assign(walls_.size(), CoreEnds{});
+  placed_.clear();
+  placed_ends_.clear();
   // A rod whose centre is farther in y than any candidate's reach plus its own cannot touch one
-  // (fits() would skip it): 1 w more than that, to be safe from rounding.
-  double mobile_reach = 0;
-  for (int i = p.first_mobile; i < p.size(); ++i) mobile_reach = std::max(mobile_reach, reach_[p.shape[i]]);
-  const double margin = 0.5 * (spec_.aspect_ratio - 1.0) + mobile_reach + 0.55 + 1.0;
+  // (misses() would say so): 1 w more than that, to be safe from rounding.
+  const double margin = 0.5 * (spec_.aspect_ratio - 1.0) + mobile_reach_ + 0.55 + 1.0;
   const double lo = y_low - margin, hi = y_high + margin;
   const std::vector<double>& y = p.y[0];
+  unsorted_.clear();
   for (int i = p.first_mobile; i < p.size(); ++i)
-    if (y[i] >= lo && y[i] <= hi) neighbours_.push_back(i);
+    if (y[i] >= lo && y[i] <= hi) unsorted_.push_back(i);
+  // File them by column (a counting sort).
+  column_width_ = std::max(1.0, spec_.aspect_ratio);
+  const int columns = static_cast<int>(std::ceil(spec_.box_width / column_width_)) + 1;
+  column_start_.assign(columns + 1, 0);
+  column_of_.resize(unsorted_.size());
+  for (std::size_t k = 0; k < unsorted_.size(); ++k) {
+    column_of_[k] = columnOf(p.x[0][unsorted_[k]]);
+    ++column_start_[column_of_[k] + 1];
+  }
+  for (int k = 0; k < columns; ++k) column_start_[k + 1] += column_start_[k];
+  fill_.assign(column_start_.begin(), column_start_.end() - 1);
+  rods_.resize(unsorted_.size());
+  for (std::size_t k = 0; k < unsorted_.size(); ++k) rods_[fill_[column_of_[k]]++] = unsorted_[k];
+  rod_ends_.assign(rods_.size(), CoreEnds{});
+}
+
+bool Feeder::misses(const World& w, int i, CoreEnds& ends, const Vec2& p0, const Vec2& p1, const Vec2& mid,
+                    double half) const {
+  const ParticleStore& p = w.particles;
+  const Shape& s = w.shapes[p.shape[i]];
+  const Vec2 c = p.position(i);
+  const double clearance = 0.5 + s.radius + 0.05;
+  const double bound = half + (reach_[p.shape[i]] - s.radius) + clearance;  // no contact beyond it
+  if ((c - mid).squaredNorm() > bound * bound) return true;
+  if (!ends.known) {
+    const double a = p.th[0][i];
+    const Vec2 u(std::cos(a), std::sin(a));
+    ends.q0 = s.vertexCount() == 2 ? Vec2(c + s.vertices[0].x() * u) : c;
+    ends.q1 = s.vertexCount() == 2 ? Vec2(c + s.vertices[1].x() * u) : c;
+    ends.known = true;
+  }
+  return !(coreDistance(p0, p1, ends.q0, ends.q1) < clearance);
 }
 
 bool Feeder::fits(const World& w, const Vec2& p0, const Vec2& p1) {
-  const ParticleStore& p = w.particles;
   const Vec2 mid = 0.5 * (p0 + p1);
   const double half = 0.5 * (p1 - p0).norm();
-  for (const int i : neighbours_) {  // the walls too: a long rod fed low could cut the floor
-    const Shape& s = w.shapes[p.shape[i]];
-    const Vec2 c = p.position(i);
-    const double other_half = reach_[p.shape[i]] - s.radius;
-    if ((c - mid).norm() > half + other_half + 0.5 + s.radius + 0.05) continue;
-    const double a = p.th[0][i];
-    const Vec2 u(std::cos(a), std::sin(a));
-    const Vec2 q0 = s.vertexCount() == 2 ? Vec2(c + s.vertices[0].x() * u) : c;
-    const Vec2 q1 = s.vertexCount() == 2 ? Vec2(c + s.vertices[1].x() * u) : c;
-    if (coreDistance(p0, p1, q0, q1) < 0.5 + s.radius + 0.05) return false;  // 5 % of w to spare
+  // Most tries fail on a rod near them: the rods of the try's own column are tested first, then
+  // the other columns it can reach (1 w more than the reach, for rounding), the walls last.
+  const double reach = half + mobile_reach_ + 0.55 + 1.0;
+  const int own = columnOf(mid.x()), first = columnOf(mid.x() - reach), last = columnOf(mid.x() + reach);
+  for (int k = column_start_[own]; k < column_start_[own + 1]; ++k)
+    if (!misses(w, rods_[k], rod_ends_[k], p0, p1, mid, half)) return false;
+  for (int column = first; column <= last; ++column) {
+    if (column == own) continue;
+    for (int k = column_start_[column]; k < column_start_[column + 1]; ++k)
+      if (!misses(w, rods_[k], rod_ends_[k], p0, p1, mid, half)) return false;
   }
+  for (std::size_t k = 0; k < placed_.size(); ++k)
+    if (!misses(w, placed_[k], placed_ends_[k], p0, p1, mid, half)) return false;
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    if (!misses(w, walls_[k], wall_ends_[k], p0, p1, mid, half)) return false;
   return true;
 }
 
@@ -100,7 +148,8 @@ int Feeder::feed(World& w, double t) {
       const Vec2 c(x, y), u(std::cos(angle) * half, std::sin(angle) * half);
       if (!fits(w, c - u, c + u)) continue;
       w.addParticle(shape_, c, angle, speed * Vec2(std::cos(dir), std::sin(dir)), spin);
-      neighbours_.push_back(w.particles.size() - 1);  // the next rod of this call must miss it too
+      placed_.push_back(w.particles.size() - 1);  // the next rod of this call must miss it too
+      placed_ends_.emplace_back();
       placed = true;
     }
     if (!placed) break;

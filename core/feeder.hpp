@@ -29,6 +29,12 @@ struct FeedSpec {
 };
 
 class Feeder {
+  // A particle's core as the feeder tests it: its two end points (a rod's), or its centre twice.
+  struct CoreEnds {
+    bool known = false;
+    Vec2 q0, q1;
+  };
+
  public:
   Feeder(const FeedSpec& spec, std::uint32_t rod_shape);
   // Inserts every rod due by time t (the k-th is due at k / rate) that finds a free spot; a rod
@@ -50,13 +56,26 @@ class Feeder {
   }
 
  private:
-  // Whether a rod core p0-p1 overlaps none of neighbours_ (with 5 % of w to spare).
+  // Whether a rod core p0-p1 misses every wall, every rod this call placed and every gathered rod
+  // in the columns it can reach, by the two radii and 5 % of w to spare.
   bool fits(const World& w, const Vec2& p0, const Vec2& p1);
-  // neighbours_: the walls and the rods whose centres lie within reach of heights y_low..y_high
-  // (every other rod is too far for fits() to test); reach_: each shape's bounding radius.
+  // Whether it misses particle i (whose core ends are `ends`, computed when first needed).
+  bool misses(const World& w, int i, CoreEnds& ends, const Vec2& p0, const Vec2& p1, const Vec2& mid, double half) const;
+  // The rods whose centres lie within reach of heights y_low..y_high (every other rod is too far
+  // to touch a new one), filed by columns of the box, one rod length wide, so that a try tests only
+  // the columns it can reach.
   void gatherNeighbours(const World& w, double y_low, double y_high);
-  std::vector<int> neighbours_;
-  std::vector<double> reach_;
+  int columnOf(double x) const;
+  std::vector<int> walls_, placed_;      // placed_: the rods this call inserted
+  std::vector<CoreEnds> wall_ends_, placed_ends_;
+  std::vector<int> rods_;                // the gathered rods, by column
+  std::vector<CoreEnds> rod_ends_;
+  std::vector<int> column_start_;        // rods_ of column k: [column_start_[k], column_start_[k+1])
+  std::vector<int> unsorted_, column_of_, fill_;  // scratch for the filing
+  double column_width_ = 1.0;
+  double mobile_reach_ = 0.0;            // the largest bounding radius of a mobile particle
+  int reach_known_for_ = -1;             // the particle count mobile_reach_ was found for
+  std::vector<double> reach_;            // each shape's bounding radius
   FeedSpec spec_;
   std::uint32_t shape_;
   Random rng_;
