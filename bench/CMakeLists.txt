@@ -1,6 +1,6 @@
 # Google Benchmark programs. Settled beds are cached in the build tree (RODS_BED_CACHE overrides).
 set(RODS_BED_CACHE_DIR "${CMAKE_CURRENT_BINARY_DIR}/beds")
-foreach(b bench_step bench_kernels bench_checkpoint)
+foreach(b bench_step bench_kernels bench_checkpoint bench_deposit)
   add_executable(${b} ${b}.cpp)
   target_link_libraries(${b} PRIVATE rods_parallel rods_io benchmark::benchmark)
   target_include_directories(${b} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

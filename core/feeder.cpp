@@ -12,31 +12,54 @@ namespace rods {
 Feeder::Feeder(const FeedSpec& spec, std::uint32_t rod_shape)
     : spec_(spec), shape_(rod_shape), rng_(spec.seed) {}
 
-double Feeder::depositTop(const World& w) const {
+double Feeder::slabTop(const World& w, std::size_t first_slab, std::vector<double>& area) const {
   constexpr double kDense = 0.3;
   // The top of the highest slab (one rod length thick) in which the rods that touch something fill
   // at least 30 % of the area: freshly inserted rods (not touching) and rods flying above the
-  // deposit (rarely touching, sparse) do not lift the insertion line.
+  // deposit (rarely touching, sparse) do not lift the insertion line. Only slabs from first_slab
+  // on are summed (each over the same rods in the same order as a full count); -1: none of them
+  // is that full.
   const ParticleStore& p = w.particles;
   const double slab = std::max(1.0, spec_.aspect_ratio);
-  std::vector<double> area;
+  const double y_from = std::max(0.0, (double(first_slab) - 1.0) * slab);  // a slab below, for rounding
+  area.clear();
   for (int i = p.first_mobile; i < p.size(); ++i) {
     const double y = p.y[0][i];
-    if (!(y >= 0.0) || p.contact_count[i] == 0) continue;
+    if (!(y >= y_from) || p.contact_count[i] == 0) continue;
     const std::size_t k = static_cast<std::size_t>(y / slab);
-    if (k >= area.size()) area.resize(k + 1, 0.0);
-    area[k] += w.area(i);
+    if (k < first_slab) continue;
+    if (k - first_slab >= area.size()) area.resize(k - first_slab + 1, 0.0);
+    area[k - first_slab] += w.area(i);
   }
   for (std::size_t k = area.size(); k-- > 0;)
-    if (area[k] >= kDense * slab * spec_.box_width) return (k + 1) * slab;
-  return 0.0;
+    if (area[k] >= kDense * slab * spec_.box_width) return double(first_slab + k + 1) * slab;
+  return -1.0;
 }
 
-double Feeder::insertionHeight(const World& w) const {
+double Feeder::depositTop(const World& w) const {
+  std::vector<double> area;
+  return std::max(0.0, slabTop(w, 0, area));
+}
+
+double Feeder::depositTopNear(const World& w) {
+  // The top moves little between calls: when a slab from two below the last top on is full enough,
+  // the highest such slab is the top, and the rods below need no sums.
+  const double slab = std::max(1.0, spec_.aspect_ratio);
+  double top = top_slab_ >= 2 ? slabTop(w, top_slab_ - 2, slab_area_) : -1.0;
+  if (top < 0) top = std::max(0.0, slabTop(w, 0, slab_area_));
+  top_slab_ = static_cast<std::size_t>(std::lround(top / slab));
+  return top;
+}
+
+double Feeder::lineFor(double deposit_top) const {
   const double d = spec_.aspect_ratio;
   if (spec_.mode == FeedMode::FixedHeight)
     return spec_.insert_height > 0 ? spec_.insert_height : spec_.box_height - d;
-  return std::min(depositTop(w) + spec_.drop_height * d + 0.5 * d, spec_.box_height - 0.5 * d);
+  return std::min(deposit_top + spec_.drop_height * d + 0.5 * d, spec_.box_height - 0.5 * d);
+}
+
+double Feeder::insertionHeight(const World& w) const {
+  return lineFor(spec_.mode == FeedMode::FixedHeight ? 0.0 : depositTop(w));
 }
 
 int Feeder::columnOf(double x) const {
@@ -129,7 +152,7 @@ int Feeder::feed(World& w, double t) {
   int added = 0;
   double gathered_for = NAN;  // the insertion line the neighbour list was gathered for
   while (inserted_ < due) {
-    const double base = insertionHeight(w);
+    const double base = lineFor(spec_.mode == FeedMode::FixedHeight ? 0.0 : depositTopNear(w));
     const double top = std::min(base + d, spec_.box_height - 0.5 * d);
     if (!(base == gathered_for)) {
       gatherNeighbours(w, std::min(base, top), std::max(base, top));

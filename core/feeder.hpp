@@ -56,6 +56,11 @@ class Feeder {
   }
 
  private:
+  // The top of the highest slab at or above first_slab that is full enough, or -1 (area: scratch).
+  double slabTop(const World& w, std::size_t first_slab, std::vector<double>& area) const;
+  // depositTop(w), summing only the slabs near the last call's top when that decides it.
+  double depositTopNear(const World& w);
+  double lineFor(double deposit_top) const;  // the insertion line over a deposit of this top
   // Whether a rod core p0-p1 misses every wall, every rod this call placed and every gathered rod
   // in the columns it can reach, by the two radii and 5 % of w to spare.
   bool fits(const World& w, const Vec2& p0, const Vec2& p1);
@@ -76,6 +81,8 @@ class Feeder {
   double mobile_reach_ = 0.0;            // the largest bounding radius of a mobile particle
   int reach_known_for_ = -1;             // the particle count mobile_reach_ was found for
   std::vector<double> reach_;            // each shape's bounding radius
+  std::size_t top_slab_ = 0;             // the slab index of the last deposit top (a hint only)
+  std::vector<double> slab_area_;        // scratch of depositTopNear()
   FeedSpec spec_;
   std::uint32_t shape_;
   Random rng_;

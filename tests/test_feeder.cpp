@@ -130,3 +130,34 @@ TEST_CASE("the deposit top is the top of the highest slab at least 30 % filled b
   for (int i = p.first_mobile; i < p.first_mobile + 7; ++i) p.contact_count[i] = 1;
   CHECK(feeder.insertionHeight(w) == Approx(4.0 + 2 * 2 + 1.0));
 }
+
+TEST_CASE("in drop mode each rod enters within one rod length above the line, as the deposit grows and shrinks",
+          "[feeder]") {
+  // The feeder keeps the last deposit top as a hint; the line must still follow the full count.
+  World w;
+  addBox(w, 20, 400);
+  FeedSpec f = tallBox(100, 2, 20);
+  f.mode = FeedMode::DropHeight;
+  f.drop_height = 1;
+  f.rate = 1.0;  // one rod due per second: one per call below
+  const std::uint32_t rod = w.addShape(makeRod(2));
+  Feeder feeder(f, rod);
+  ParticleStore& p = w.particles;
+  int call = 0;
+  for (const int rows : {2, 12, 5, 0, 9, 3, 20, 1}) {
+    // A deposit of `rows` rows of 7 touching rods, one slab (2 w) apart, then the rods fed so far.
+    World fresh;
+    addBox(fresh, 20, 400);
+    fresh.addShape(makeRod(2));
+    for (int r = 0; r < rows; ++r)
+      for (int k = 0; k < 7; ++k) fresh.addParticle(rod, Vec2(2.0 + 2.5 * k, 1.0 + 2.0 * r), 0.0);
+    for (int i = fresh.particles.first_mobile; i < fresh.particles.size(); ++i) fresh.particles.contact_count[i] = 1;
+    w = fresh;
+    const double line = feeder.insertionHeight(w);
+    CHECK(line == Approx(2.0 * rows + 3.0));
+    REQUIRE(feeder.feed(w, double(call++)) == 1);
+    const double y = p.position(p.size() - 1).y();
+    CHECK(y >= line);
+    CHECK(y <= line + 2.0);
+  }
+}
