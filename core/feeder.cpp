@@ -131,11 +131,12 @@ bool Feeder::fits(const World& w, const Vec2& p0, const Vec2& p1) {
   // the other columns it can reach (1 w more than the reach, for rounding), the walls last.
   const double reach = half + mobile_reach_ + 0.55 + 1.0;
   const int own = columnOf(mid.x()), first = columnOf(mid.x() - reach), last = columnOf(mid.x() + reach);
-  for (int k = column_start_[own]; k < column_start_[own + 1]; ++k)
+  // Within a column the newest rods come first: those are the ones still in the band.
+  for (int k = column_start_[own + 1]; k-- > column_start_[own];)
     if (!misses(w, rods_[k], rod_ends_[k], p0, p1, mid, half)) return false;
   for (int column = first; column <= last; ++column) {
     if (column == own) continue;
-    for (int k = column_start_[column]; k < column_start_[column + 1]; ++k)
+    for (int k = column_start_[column + 1]; k-- > column_start_[column];)
       if (!misses(w, rods_[k], rod_ends_[k], p0, p1, mid, half)) return false;
   }
   for (std::size_t k = 0; k < placed_.size(); ++k)
