@@ -1,5 +1,6 @@
 #include "step_kernels.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "feature_key.hpp"
@@ -21,6 +22,13 @@ void WorldGeometry::layout(const World& w) {
   }
   vy.resize(offset[n]);
   boxes.resize(n);
+}
+
+double broadphaseSweepDiameter(const World& w) {
+  const ParticleStore& p = w.particles;
+  double diameter = 0.0;
+  for (int i = p.first_mobile; i < p.size(); ++i) diameter = std::max(diameter, 2.0 * w.shapes[p.shape[i]].radius);
+  return diameter > 0.0 ? diameter : 1.0;
 }
 
 double broadphaseCellSize(const World& w, double in_diameters) {

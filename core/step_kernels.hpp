@@ -38,6 +38,8 @@ struct WorldGeometry {
 // particle (measured: for d = 5 rods, 3.5 w cells need 27 % fewer instructions in the
 // broadphase than 1 w cells; walls are not counted, they are clipped to the grid).
 double broadphaseCellSize(const World& w, double in_diameters);
+// The largest sweep diameter among the mobile particles' shapes (1 when there are none).
+double broadphaseSweepDiameter(const World& w);
 
 // Transforms body vertices to world frame and computes bounding boxes grown by margin/2, so two
 // boxes overlap whenever the shapes are within `margin` of each other.

@@ -60,6 +60,7 @@ struct Band {
   std::vector<std::int32_t> endpoint_code;  // scratch of narrow(): list and slot per endpoint
   std::vector<SpringRecord> springs_prev, springs_next;
   std::int32_t bad_particle = -1;  // non-finite or outside the box after predict
+  double max_move = 0;             // largest vertex displacement of an owned particle since the pairs were found
   bool left_domain = false;        // a box outside the layout's domain: lay out again
   double kinetic_energy = 0, kinetic_rotational = 0;  // analysis node
   std::uint64_t contacts_in_range = 0, rod_pairs = 0, wall_pairs = 0;
@@ -81,6 +82,16 @@ struct GraphStepper::Impl {
   std::vector<Band> bands;
   std::vector<std::int32_t> walls;
   std::vector<std::int32_t> band_of, slot_of;
+  // The Verlet skin: candidate pairs are found with boxes grown by skin / 2 on each side and kept
+  // (with the ownership of particles by bands) until some vertex has moved skin / 2 since.
+  double skin = 0.0;
+  bool pairs_current = false;          // the bands' pairs hold for the particles as they are
+  bool find_pairs = true;              // this step's decision, taken once every predict is done
+  std::uint64_t pair_findings = 0;
+  std::vector<std::int32_t> next_band;  // predict's band for each particle (used when pairs are found)
+  std::vector<Aabb> grown;              // boxes grown by skin / 2, for the broadphase
+  std::vector<double> ref_x, ref_y, ref_th;  // each particle's pose when its pairs were found
+  std::vector<double> vertex_reach;     // per shape: the farthest vertex from the centre
   std::vector<std::int32_t> spring_band, spring_begin, spring_count;  // -1: import buffer
   std::vector<SpringRecord> imported_springs;
   std::unique_ptr<tbb::global_control> allow_oversubscription;  // threads > cores (tests)
@@ -105,6 +116,12 @@ struct GraphStepper::Impl {
   // ---- layout and ownership -------------------------------------------------------------
   void rebuild(int threads);
   bool appendParticles();
+  void sizeSkinBuffers();
+  void decidePairFinding();
+  Aabb grow(const Aabb& b) const {
+    const double g = 0.5 * skin;
+    return Aabb{b.x0 - g, b.y0 - g, b.x1 + g, b.y1 + g};
+  }
   void importSprings();
   void exportContacts();
   template <class Integrator, class Tangential, bool kCohesion>
@@ -175,6 +192,8 @@ void GraphStepper::Impl::rebuild(int threads) {
   for (int i = p.first_mobile; i < n; ++i)
     max_box_height = std::max(max_box_height, 2.0 * w.shapes[p.shape[i]].boundingRadius() + range);
   cell = broadphaseCellSize(w, opt.cell_size);
+  skin = opt.skin * broadphaseSweepDiameter(w);
+  const double band_reach = max_box_height + skin;  // the tallest grown box
 
   // The box, if walls bound the scene: particles must stay inside its x-range and above its floor.
   has_box = !walls.empty();
@@ -195,7 +214,7 @@ void GraphStepper::Impl::rebuild(int threads) {
       m = Aabb{std::min(m.x0, b.x0), std::min(m.y0, b.y0), std::max(m.x1, b.x1), std::max(m.y1, b.y1)};
     }
   }
-  const double pad = 2.0 * max_box_height + 2.0 * cell;
+  const double pad = 2.0 * band_reach + 2.0 * cell;
   domain = Aabb{m.x0 - pad, m.y0 - pad, m.x1 + pad, m.y1 + pad};
   if (has_box) {  // nothing moves outside the walls: no need to cover more than the box
     domain.x0 = std::max(domain.x0, box_limits.x0);
@@ -204,8 +223,8 @@ void GraphStepper::Impl::rebuild(int threads) {
   }
   std::vector<double> box_y0;
   box_y0.reserve(p.mobileCount());
-  for (int i = p.first_mobile; i < n; ++i) box_y0.push_back(geometry.boxes[i].y0);
-  layout = BandLayout::make(domain, cell, max_box_height, std::max(1, opt.bands_per_thread * threads), box_y0);
+  for (int i = p.first_mobile; i < n; ++i) box_y0.push_back(grow(geometry.boxes[i]).y0);
+  layout = BandLayout::make(domain, cell, band_reach, std::max(1, opt.bands_per_thread * threads), box_y0);
 
   bands.assign(layout.bandCount(), Band{});
   band_of.assign(n, -1);
@@ -215,10 +234,12 @@ void GraphStepper::Impl::rebuild(int threads) {
     bands[b].row1 = layout.row1(b);
   }
   for (int i = p.first_mobile; i < n; ++i) {
-    const int b = layout.bandOfY(geometry.boxes[i].y0);
+    const int b = layout.bandOfY(grow(geometry.boxes[i]).y0);
     band_of[i] = b;
     bands[b].owned.push_back(i);
   }
+  sizeSkinBuffers();
+  for (int i : walls) grown[i] = grow(geometry.boxes[i]);  // walls never move
   importSprings();
   laid_out_for = n;
   relayout_wanted = false;
@@ -248,12 +269,40 @@ bool GraphStepper::Impl::appendParticles() {
   spring_begin.resize(n, 0);
   spring_count.resize(n, 0);
   for (int i = n_old; i < n; ++i) {
-    const int b = layout.bandOfY(geometry.boxes[i].y0);
+    const int b = layout.bandOfY(grow(geometry.boxes[i]).y0);
     band_of[i] = b;
     bands[b].owned.push_back(i);  // the newest index: the list stays ascending
   }
+  sizeSkinBuffers();
   laid_out_for = n;
   return true;
+}
+
+// New particles or a new layout: the pairs are found again at the next step.
+void GraphStepper::Impl::sizeSkinBuffers() {
+  const ParticleStore& p = w.particles;
+  const int n = p.size();
+  next_band.resize(n, -1);
+  for (int i = p.first_mobile; i < n; ++i) next_band[i] = band_of[i];
+  grown.resize(n);
+  ref_x.resize(n, 0.0);
+  ref_y.resize(n, 0.0);
+  ref_th.resize(n, 0.0);
+  vertex_reach.resize(w.shapes.size());
+  for (std::size_t k = 0; k < w.shapes.size(); ++k)
+    vertex_reach[k] = w.shapes[k].boundingRadius() - w.shapes[k].radius;
+  pairs_current = false;
+}
+
+// Once every predict is done: a vertex that moved skin / 2 may have left its grown box, so the
+// pairs are found again (a global decision: the same steps for any thread count and layout).
+void GraphStepper::Impl::decidePairFinding() {
+  double moved = 0.0;
+  for (const Band& b : bands) moved = std::max(moved, b.max_move);
+  // A hair below skin / 2, so that rounding in the boxes cannot matter.
+  find_pairs = !pairs_current || !(moved < 0.5 * skin * (1.0 - 1e-9));
+  if (find_pairs) ++pair_findings;
+  pairs_current = true;
 }
 
 void GraphStepper::Impl::importSprings() {
@@ -298,6 +347,7 @@ void GraphStepper::Impl::predict(int b) {
   band.far_movers.clear();
   band.bad_particle = -1;
   band.left_domain = false;
+  double max_move = 0.0;
   for (const std::int32_t i : band.owned) {
     Integrator::predictOne(p.x, i);
     Integrator::predictOne(p.y, i);
@@ -305,45 +355,64 @@ void GraphStepper::Impl::predict(int b) {
     computeGeometry(w, geometry, range, i, i + 1);
     const Aabb& box = geometry.boxes[i];
     const double cx = p.x[0][i], cy = p.y[0][i];
+    // How far any vertex can have moved in x or y since the pairs were found.
+    const double move = std::max(std::abs(cx - ref_x[i]), std::abs(cy - ref_y[i])) +
+                        vertex_reach[p.shape[i]] * std::abs(p.th[0][i] - ref_th[i]);
+    max_move = std::max(max_move, move);
     const bool finite = std::isfinite(box.x0) && std::isfinite(box.y0) && std::isfinite(box.x1) &&
                         std::isfinite(box.y1);
     if (!finite || (has_box && (cx < box_limits.x0 || cx > box_limits.x1 || cy < box_limits.y0))) {
       if (band.bad_particle < 0) band.bad_particle = i;
-      band_of[i] = b;  // keep the bookkeeping consistent; the step reports the error
+      next_band[i] = b;  // keep the bookkeeping consistent; the step reports the error
       continue;
     }
     // Outside the domain the cells clamp (still correct) but the bands lose their balance.
     band.left_domain |= box.y1 > domain.y1 || box.y0 < domain.y0 || box.x0 < domain.x0 || box.x1 > domain.x1;
-    const int nb = layout.bandOfY(box.y0);
-    band_of[i] = nb;
+    const int nb = layout.bandOfY(grow(box).y0);
+    next_band[i] = nb;
     if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
   }
+  band.max_move = std::isfinite(max_move) ? max_move : INFINITY;
 }
 
 void GraphStepper::Impl::bin(int b) {
   Band& band = bands[b];
+  if (!find_pairs) {  // the pairs are kept, and with them who owns what
+    band.owned_next = band.owned;
+    return;
+  }
   band.owned_next.clear();
   // Each source list is ascending: merge them as they are appended (sorting only the rare jumpers).
   for (int nb = std::max(0, b - 1); nb <= std::min(layout.bandCount() - 1, b + 1); ++nb) {
     const std::size_t mid = band.owned_next.size();
     for (const std::int32_t i : bands[nb].owned)
-      if (band_of[i] == b) band.owned_next.push_back(i);
+      if (next_band[i] == b) band.owned_next.push_back(i);
     std::inplace_merge(band.owned_next.begin(), band.owned_next.begin() + static_cast<std::ptrdiff_t>(mid),
                        band.owned_next.end());
   }
   const std::size_t mid = band.owned_next.size();
   for (const Band& other : bands)  // rare: particles that jumped over a whole band
     for (const std::int32_t i : other.far_movers)
-      if (band_of[i] == b) band.owned_next.push_back(i);
+      if (next_band[i] == b) band.owned_next.push_back(i);
   if (band.owned_next.size() > mid) {
     std::sort(band.owned_next.begin() + static_cast<std::ptrdiff_t>(mid), band.owned_next.end());
     std::inplace_merge(band.owned_next.begin(), band.owned_next.begin() + static_cast<std::ptrdiff_t>(mid),
                        band.owned_next.end());
   }
-  for (std::size_t s = 0; s < band.owned_next.size(); ++s) slot_of[band.owned_next[s]] = static_cast<int>(s);
+  const ParticleStore& p = w.particles;
+  for (std::size_t s = 0; s < band.owned_next.size(); ++s) {
+    const std::int32_t i = band.owned_next[s];
+    slot_of[i] = static_cast<int>(s);
+    band_of[i] = b;
+    grown[i] = grow(geometry.boxes[i]);
+    ref_x[i] = p.x[0][i];
+    ref_y[i] = p.y[0][i];
+    ref_th[i] = p.th[0][i];
+  }
 }
 
 void GraphStepper::Impl::broadphase(int b) {
+  if (!find_pairs) return;
   Band& band = bands[b];
   band.members.assign(walls.begin(), walls.end());
   const std::vector<std::int32_t>& own = band.owned_next;
@@ -356,7 +425,7 @@ void GraphStepper::Impl::broadphase(int b) {
     band.members.insert(band.members.end(), own.begin(), own.end());
   }
   band.pairs.clear();
-  band.finder.findPairs(layout.grid, band.row0, band.row1, geometry.boxes, band.members.data(),
+  band.finder.findPairs(layout.grid, band.row0, band.row1, grown, band.members.data(),
                         band.members.size(), w.particles.id.data(), w.particles.first_mobile,
                         band.pairs);
 }
@@ -552,7 +621,8 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   std::vector<int> pred(B), binn(B), bp(B), np(B), last_force(B), gat(B), cor(B);
   auto tag = [](const char* stage, int b) { return std::string(stage) + "/" + std::to_string(b); };
   for (int b = 0; b < B; ++b) pred[b] = add(tag("predict", b), [this, b] { predict<Integrator>(b); });
-  const int predicted = add("predicted", [] {});  // every predict done: particles may cross bands
+  // Every predict done: particles may cross bands, and the pairs may need finding.
+  const int predicted = add("predicted", [this] { decidePairFinding(); });
   for (int b = 0; b < B; ++b) binn[b] = add(tag("bin", b), [this, b] { bin(b); });
   for (int b = 0; b < B; ++b) bp[b] = add(tag("broadphase", b), [this, b] { broadphase(b); });
   for (int b = 0; b < B; ++b) np[b] = add(tag("narrowphase", b), [this, b] { narrow(b); });
@@ -648,7 +718,8 @@ std::size_t GraphStepper::memoryBytes() const {
   total += bytes(m.w.contacts) + bytes(m.w.index_of_id);
   total += bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy) + bytes(m.geometry.boxes);
   total += bytes(m.band_of) + bytes(m.slot_of) + bytes(m.spring_band) + bytes(m.spring_begin) +
-           bytes(m.spring_count) + bytes(m.imported_springs);
+           bytes(m.spring_count) + bytes(m.imported_springs) + bytes(m.next_band) + bytes(m.grown) +
+           bytes(m.ref_x) + bytes(m.ref_y) + bytes(m.ref_th);
   for (const Band& b : m.bands)
     total += bytes(b.owned) + bytes(b.owned_next) + bytes(b.far_movers) + bytes(b.members) +
              bytes(b.pairs) + bytes(b.contacts) + bytes(b.own_start) + bytes(b.own_ref) +
@@ -659,6 +730,8 @@ std::size_t GraphStepper::memoryBytes() const {
 }
 
 int GraphStepper::bandCount() const { return impl_->layout.bandCount(); }
+
+std::uint64_t GraphStepper::pairFindings() const { return impl_->pair_findings; }
 
 std::vector<std::string> GraphStepper::nodeNames() const { return impl_->names; }
 

@@ -30,6 +30,10 @@ struct GraphOptions {
   double cell_size = 0.0;     // in sweep diameters; 0: 0.7 of the longest particle
   int bands_per_thread = 1;   // layout target (bands hold equal particle counts); results do
                               // not depend on it
+  // Verlet skin in sweep diameters: candidate pairs are found with boxes grown by it and kept
+  // until some vertex has moved half of it (0: found every step). Results do not depend on it.
+  double skin = kDefaultSkin;
+  static constexpr double kDefaultSkin = 0.1;
 };
 
 // Computed by the graph's analysis node (GraphOptions::analysis) from the step's state.
@@ -68,6 +72,8 @@ class GraphStepper {
   // Heap bytes held by the particle arrays, the contacts and the stepper's buffers.
   std::size_t memoryBytes() const;
   int threads() const { return threads_; }
+  // How many steps found their candidate pairs (the others reused them), since construction.
+  std::uint64_t pairFindings() const;
 
  private:
   struct Impl;

@@ -91,6 +91,65 @@ TEST_CASE("graph stepper equals the serial stepper bit for bit, for 1, 2, 3, 4 a
   }
 }
 
+TEST_CASE("candidate pairs kept across steps (the Verlet skin) change nothing, whatever the skin",
+          "[graph][determinism][skin]") {
+  // A kicked cohesive frictional pile: rods move fast (2 w/s), so the pairs are found again often.
+  const World pile = kickedPile(600, 1e3, 0.5);
+  const int steps = 2000;
+  const std::uint64_t reference = serialHash(pile, steps);
+  for (const double skin : {0.0, 0.02, 0.1, 0.5, 3.0}) {
+    for (const int threads : {1, 2, 3}) {
+      GraphOptions o;
+      o.threads = threads;
+      o.bands_per_thread = 3;
+      o.skin = skin;
+      World w = pile;
+      GraphStepper g(w, o);
+      g.run(steps);
+      g.syncWorld();
+      INFO("skin " << skin << " w, threads " << threads << ", pair findings " << g.pairFindings());
+      CHECK(stateHash(w) == reference);
+      if (skin == 0.0) CHECK(g.pairFindings() == std::uint64_t(steps));
+      else CHECK(g.pairFindings() < std::uint64_t(steps));
+      if (skin >= 0.5) CHECK(g.pairFindings() < std::uint64_t(steps) / 5);
+    }
+  }
+}
+
+TEST_CASE("the skin's pairs are found again when rods are fed in", "[graph][skin][feed]") {
+  World w;
+  w.params.cohesion_force = 1e-4;
+  addBox(w, 60, 200);
+  FeedSpec f;
+  f.count = 40;
+  f.aspect_ratio = 3;
+  f.box_width = 60;
+  f.box_height = 200;
+  f.rate = 4000;
+  f.max_speed = 3;
+  Feeder feeder(f, w.addShape(makeRod(3)));
+  World plain = w;
+  Feeder plain_feeder = feeder;
+  const auto run = [](World& world, Feeder& fd, double skin) {
+    GraphOptions o;
+    o.threads = 2;
+    o.skin = skin;
+    fd.feed(world, 0);
+    GraphStepper g(world, o);
+    for (int k = 0; k < 4000; ++k) {
+      if (fd.feed(world, world.time) > 0) g.particlesChanged();
+      g.step();
+    }
+    g.syncWorld();
+    return g.pairFindings();
+  };
+  const std::uint64_t with_skin = run(w, feeder, 1.0);
+  run(plain, plain_feeder, 0.0);
+  CHECK(w.particles.mobileCount() == 40);
+  CHECK(stateHash(w) == stateHash(plain));
+  CHECK(with_skin < 4000);
+}
+
 TEST_CASE("the graph leaves out what the scene does not need", "[graph][pruning]") {
   auto names = [](double bo, double mu, bool analysis) {
     World w = kickedPile(100, bo, mu);
