@@ -445,6 +445,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   const auto wall_now = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   auto last_progress = t0, last_checkpoint = t0;
   std::uint64_t steps_at_last_series = w.step;
+  const std::uint64_t steps_at_start = w.step;
   auto time_at_last_series = t0;
   double steps_per_s = 0;
   // The progress as of now, with world.contacts synced: what a checkpoint of w records.
@@ -628,6 +629,9 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   res.wall_seconds = wall_now();
   res.stop_reason = res.signal ? "interrupted by signal " + std::to_string(res.signal) : stop;
   res.steps = w.step;
+  res.steps_run = w.step - steps_at_start;
+  res.pair_findings = stepper.pairFindings();
+  res.skin = go.skin;
   res.sim_time = w.time;
   res.inserted = feeder.inserted();
   res.kinetic_energy_per_particle = pr.ke;

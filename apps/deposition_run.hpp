@@ -45,6 +45,9 @@ struct DepositionResult {
   double feed_rate_requested = 0;  // feed.rate
   int count = 0;                   // particles.count
   double feed_seconds = 0;  // simulated time of the feed (to the last insertion, or to the end)
+  // The Verlet skin (in w) and the steps of this process that found their candidate pairs.
+  double skin = 0;
+  std::uint64_t steps_run = 0, pair_findings = 0;
 };
 
 // Seconds after the last insertion by which every rod should have landed: twice the fall from

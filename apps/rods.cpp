@@ -49,6 +49,10 @@ int report(const rods::DepositionResult& r, const std::string& run) {
   std::printf("%d rods, %llu steps, %.3f s simulated in %.1f s wall (%.3g particle-steps/s on average)\n",
               r.inserted, static_cast<unsigned long long>(r.steps), r.sim_time, r.wall_seconds,
               double(r.steps) * r.inserted / 2 / std::max(r.wall_seconds, 1e-9));
+  if (r.steps_run > 0)
+    std::printf("candidate pairs found at %llu of the %llu steps run (the others reused them: Verlet skin %g sweep "
+                "diameters)\n",
+                static_cast<unsigned long long>(r.pair_findings), static_cast<unsigned long long>(r.steps_run), r.skin);
   std::printf("final KE/rod %.3e, bulk area fraction %.4f (rod centres in the bulk; rods analyze gives the exact "
               "clipped-area value)\n",
               r.kinetic_energy_per_particle, r.area_fraction);

@@ -56,6 +56,7 @@ void BM_Deposit(benchmark::State& state) {
   w.time = double(w.step) * w.params.dt;
   GraphOptions o;
   o.threads = 1;
+  if (const char* k = std::getenv("RODS_BENCH_SKIN")) o.skin = std::atof(k);
   GraphStepper stepper(w, o);
   const auto feedAndStep = [&] {
     if (feeder.feed(w, w.time) > 0) stepper.particlesChanged();

@@ -52,9 +52,14 @@ void BM_GraphStep(benchmark::State& state) {
   // Layout experiments; results do not depend on either.
   if (const char* c = std::getenv("RODS_BENCH_CELL")) o.cell_size = std::atof(c);
   if (const char* b = std::getenv("RODS_BENCH_BANDS_PER_THREAD")) o.bands_per_thread = std::atoi(b);
+  if (const char* k = std::getenv("RODS_BENCH_SKIN")) o.skin = std::atof(k);
   GraphStepper stepper(w, o);
   state.counters["bands"] = stepper.bandCount();
+  const std::uint64_t findings_before = stepper.pairFindings();
   timeSteps(state, w, stepper, double(stepper.memoryBytes()));
+  // Steps per pair finding (the Verlet skin's reuse); the warm-up step is not counted.
+  state.counters["steps_per_pair_finding"] =
+      double(state.iterations()) / double(std::max<std::uint64_t>(1, stepper.pairFindings() - findings_before - 1));
 }
 
 void BM_SerialStep(benchmark::State& state) {

@@ -33,7 +33,7 @@ struct GraphOptions {
   // Verlet skin in sweep diameters: candidate pairs are found with boxes grown by it and kept
   // until some vertex has moved half of it (0: found every step). Results do not depend on it.
   double skin = kDefaultSkin;
-  static constexpr double kDefaultSkin = 0.1;
+  static constexpr double kDefaultSkin = 0.05;
 };
 
 // Computed by the graph's analysis node (GraphOptions::analysis) from the step's state.
