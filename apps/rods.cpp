@@ -16,8 +16,10 @@
 #include "campaign.hpp"
 #include "checkpoint.hpp"
 #include "deposition_run.hpp"
+#include "durable_file.hpp"
 #include "hdf5_file.hpp"
 #include "run_file.hpp"
+#include "scaling_bench.hpp"
 #include "scene_config.hpp"
 #include "stop_signals.hpp"
 
@@ -303,6 +305,23 @@ int main(int argc, char** argv) {
   cam->add_flag("--reanalyze", campaign_reanalyze,
                 "analyse finished runs again (from their stored averaged packing where they have one)");
 
+  rods::ScalingBenchOptions bench_opt;
+  std::string bench_json;
+  bool bench_quiet = false;
+  CLI::App* ben = app.add_subcommand("bench", "the step's speed on a settled bed at 1, 2, 4, ... threads (scaling)");
+  ben->add_option("--n", bench_opt.count, "rods in the bed")->capture_default_str()->check(CLI::Range(1, 10000000));
+  ben->add_option("--d", bench_opt.aspect_ratio, "aspect ratio")->capture_default_str()->check(CLI::Range(1.0, 50.0));
+  ben->add_option("--bo", bench_opt.bond_number, "Bond number")->capture_default_str()->check(CLI::NonNegativeNumber);
+  ben->add_option("--threads", bench_opt.threads, "thread counts, comma-separated (default: 1, 2, 4, ... up to the cores)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 4096));
+  ben->add_option("--seconds", bench_opt.seconds, "timed seconds per thread count")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 3600.0));
+  ben->add_option("--json", bench_json, "also write the results as JSON to this file");
+  ben->add_option("--cache", bench_opt.cache_dir, "folder of the cached beds (default: $RODS_BED_CACHE or ~/.cache/rods/beds)");
+  ben->add_flag("--quiet", bench_quiet, "no progress lines");
+
   std::string info_path;
   CLI::App* inf = app.add_subcommand("info", "summarise a run file");
   inf->add_option("file", info_path, "run file (HDF5)")->required();
@@ -329,6 +348,16 @@ int main(int argc, char** argv) {
       return rods::runCampaign(campaign_path, std::filesystem::canonical("/proc/self/exe").string(),
                                {campaign_quiet, campaign_dry, campaign_reanalyze});
     if (*inf) return info(info_path);
+    if (*ben) {
+      bench_opt.progress = !bench_quiet;
+      const rods::ScalingResult r = rods::runScalingBench(bench_opt);
+      std::fputs(rods::scalingTable(r).c_str(), stdout);
+      if (!bench_json.empty()) {
+        rods::writeFileAtomically(bench_json, rods::scalingJson(r));
+        std::printf("wrote %s\n", bench_json.c_str());
+      }
+      return 0;
+    }
     return 0;
   });
   return code;

@@ -2,7 +2,7 @@
 set(RODS_BED_CACHE_DIR "${CMAKE_CURRENT_BINARY_DIR}/beds")
 foreach(b bench_step bench_kernels bench_checkpoint bench_deposit)
   add_executable(${b} ${b}.cpp)
-  target_link_libraries(${b} PRIVATE rods_parallel rods_io benchmark::benchmark)
+  target_link_libraries(${b} PRIVATE rods_app benchmark::benchmark)
   target_include_directories(${b} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${b} PRIVATE RODS_BED_CACHE_DIR="${RODS_BED_CACHE_DIR}")
 endforeach()

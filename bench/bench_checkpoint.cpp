@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "bed_cache.hpp"
+#include "graph_stepper.hpp"
 #include "checkpoint.hpp"
 #include "graph_stepper.hpp"
 #include "packed_bed.hpp"

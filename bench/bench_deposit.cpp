@@ -11,6 +11,7 @@
 #include <cstdlib>
 
 #include "bed_cache.hpp"
+#include "graph_stepper.hpp"
 #include "feeder.hpp"
 
 using namespace rods;

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "bed_cache.hpp"
+#include "graph_stepper.hpp"
 #include "serial_stepper.hpp"
 
 using namespace rods;

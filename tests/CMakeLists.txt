@@ -56,3 +56,8 @@ add_test(NAME rods_cli_data_safety
 add_test(NAME rods_cli_settle
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_settle.py $<TARGET_FILE:rods>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/tall_box.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-settle)
+
+# rods bench end to end on a tiny bed: its table and JSON.
+add_test(NAME rods_cli_bench
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.py $<TARGET_FILE:rods>
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli-bench)

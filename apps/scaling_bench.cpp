@@ -1,0 +1,126 @@
+#include "scaling_bench.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "graph_stepper.hpp"
+#include "settled_bed.hpp"
+
+namespace rods {
+
+std::string defaultBedCache() {
+  if (const char* e = std::getenv("RODS_BED_CACHE"); e && *e) return e;
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/rods/beds";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/rods/beds";
+  return "rods-beds";
+}
+
+std::vector<int> defaultThreadCounts(int cores) {
+  std::vector<int> t;
+  for (int k = 1; k <= cores; k *= 2) t.push_back(k);
+  if (cores > 0 && t.back() != cores) t.push_back(cores);
+  return t;
+}
+
+ScalingResult runScalingBench(const ScalingBenchOptions& o) {
+  if (o.count < 1) throw std::invalid_argument("--n must be at least 1 rod, not " + std::to_string(o.count));
+  if (!(o.aspect_ratio >= 1.0 && o.aspect_ratio <= 50.0))
+    throw std::invalid_argument("--d must be between 1 and 50, not " + std::to_string(o.aspect_ratio));
+  if (!(o.bond_number >= 0.0)) throw std::invalid_argument("--bo must be >= 0");
+  if (!(o.seconds > 0.0 && o.seconds <= 3600.0)) throw std::invalid_argument("--seconds must be in (0, 3600]");
+  ScalingResult r;
+  r.cores = static_cast<int>(std::thread::hardware_concurrency());
+  std::vector<int> threads = o.threads.empty() ? defaultThreadCounts(std::max(1, r.cores)) : o.threads;
+  for (int t : threads)
+    if (t < 1 || t > 4096) throw std::invalid_argument("--threads: each count must be 1..4096, not " + std::to_string(t));
+  double load[1];
+  if (getloadavg(load, 1) == 1) r.load_average = load[0];
+  r.aspect_ratio = o.aspect_ratio;
+  r.bond_number = o.bond_number;
+  const std::string cache = o.cache_dir.empty() ? defaultBedCache() : o.cache_dir;
+  r.bed_file = settledBedFile(o.count, o.aspect_ratio, o.bond_number, cache);
+  if (o.progress) {
+    std::fprintf(stderr, "rods bench: the settled bed of %d rods (d = %g, Bo = %g): %s\n", o.count, o.aspect_ratio,
+                 o.bond_number, r.bed_file.c_str());
+    std::fflush(stderr);
+  }
+  const World bed = settledBed(o.count, o.aspect_ratio, o.bond_number, cache, 0.5, &r.bed_built);
+  r.rods = bed.particles.mobileCount();
+  using clock = std::chrono::steady_clock;
+  for (int t : threads) {
+    World w = bed;
+    GraphOptions go;
+    go.threads = t;
+    GraphStepper stepper(w, go);
+    stepper.run(20);  // warm-up: buffers sized, threads started
+    ScalingPoint p;
+    p.threads = t;
+    const auto t0 = clock::now();
+    double elapsed = 0;
+    while (elapsed < o.seconds || p.steps < 10) {
+      stepper.run(10);
+      p.steps += 10;
+      elapsed = std::chrono::duration<double>(clock::now() - t0).count();
+    }
+    p.seconds = elapsed;
+    p.particle_steps_per_s = double(p.steps) * r.rods / elapsed;
+    const double base = r.points.empty() ? p.particle_steps_per_s : r.points.front().particle_steps_per_s;
+    const int base_threads = r.points.empty() ? t : r.points.front().threads;
+    p.speedup = p.particle_steps_per_s / base;
+    p.efficiency = p.speedup * base_threads / t;
+    r.points.push_back(p);
+    if (o.progress) {
+      std::fprintf(stderr, "rods bench: %d thread%s: %.3g M particle-steps/s (%llu steps in %.2f s)\n", t,
+                   t == 1 ? "" : "s", p.particle_steps_per_s / 1e6, static_cast<unsigned long long>(p.steps),
+                   p.seconds);
+      std::fflush(stderr);
+    }
+  }
+  return r;
+}
+
+std::string scalingTable(const ScalingResult& r) {
+  std::ostringstream s;
+  char line[256];
+  std::snprintf(line, sizeof line, "settled bed: %d rods, d = %g, Bo = %g (%s%s)\n", r.rods, r.aspect_ratio,
+                r.bond_number, r.bed_file.c_str(), r.bed_built ? ", built now" : "");
+  s << line;
+  std::snprintf(line, sizeof line, "machine: %d cores, load average %.2f before the run\n", r.cores, r.load_average);
+  s << line;
+  if (r.load_average >= kBusyLoad) {
+    std::snprintf(line, sizeof line,
+                  "warning: the machine is busy (load average %.2f): other work shares the cores, so these numbers "
+                  "are low and the speed-ups are not trustworthy\n",
+                  r.load_average);
+    s << line;
+  }
+  s << "threads  ms/step  M particle-steps/s  speed-up  efficiency\n";
+  for (const ScalingPoint& p : r.points) {
+    std::snprintf(line, sizeof line, "%7d  %7.3f  %18.3f  %8.2f  %9.0f %%\n", p.threads,
+                  1e3 * p.seconds / double(p.steps), p.particle_steps_per_s / 1e6, p.speedup, 100 * p.efficiency);
+    s << line;
+  }
+  return s.str();
+}
+
+std::string scalingJson(const ScalingResult& r) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "{\n  \"rods\": " << r.rods << ",\n  \"aspect_ratio\": " << r.aspect_ratio << ",\n  \"bond_number\": "
+    << r.bond_number << ",\n  \"cores\": " << r.cores << ",\n  \"load_average\": " << r.load_average
+    << ",\n  \"busy\": " << (r.load_average >= kBusyLoad ? "true" : "false") << ",\n  \"points\": [";
+  for (std::size_t k = 0; k < r.points.size(); ++k) {
+    const ScalingPoint& p = r.points[k];
+    s << (k ? "," : "") << "\n    {\"threads\": " << p.threads << ", \"steps\": " << p.steps << ", \"seconds\": " << p.seconds
+      << ", \"particle_steps_per_s\": " << p.particle_steps_per_s << ", \"speedup\": " << p.speedup
+      << ", \"efficiency\": " << p.efficiency << "}";
+  }
+  s << "\n  ]\n}\n";
+  return s.str();
+}
+
+}  // namespace rods
