@@ -84,6 +84,9 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
     const std::uint32_t id_a = static_cast<std::uint32_t>(pairs[k] >> 32);
     const std::uint32_t id_b = static_cast<std::uint32_t>(pairs[k]);
     const int a = w.index_of_id[id_a], b = w.index_of_id[id_b];
+    // Kept pairs (the Verlet skin) are found with grown boxes: those whose boxes do not overlap
+    // now cannot touch, and are skipped for four comparisons.
+    if (!g.boxes[a].overlaps(g.boxes[b])) continue;
     const WorldShape sa = g.shapeOf(w, a), sb = g.shapeOf(w, b);
     forEachFeatureContact(sa, sb, range, [&](int owner, int vertex, int edge, const VertexEdgeHit& h) {
       Contact& c = out.emplace_back();

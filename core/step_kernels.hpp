@@ -51,7 +51,8 @@ struct NarrowphaseStats {
   double max_overlap = 0.0;
 };
 
-// Appends the feature contacts of pairs [begin, end) (id pairs, sorted) in key order.
+// Appends the feature contacts of pairs [begin, end) (id pairs, sorted) in key order; pairs whose
+// boxes in g do not overlap are skipped (a kept pair list may hold them).
 void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                  std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
                  NarrowphaseStats& stats);
