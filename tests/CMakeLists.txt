@@ -61,3 +61,8 @@ add_test(NAME rods_cli_settle
 add_test(NAME rods_cli_bench
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.py $<TARGET_FILE:rods>
                  ${CMAKE_CURRENT_BINARY_DIR}/cli-bench)
+
+# Compact results for the repository (apps/figures/export_results.py) from a real tiny run.
+add_test(NAME rods_cli_export
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_export.py $<TARGET_FILE:rods>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/pile.toml ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-export)
