@@ -1,5 +1,6 @@
 // `rods analyze` on a real (small) deposition: the packing read back from the run file carries
 // the weight of the rods on the walls, and /analysis plus the CSV files are written.
+#include "test_dir.hpp"
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -17,7 +18,7 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
       "[feed]\nrate = 1000\nmode = \"fixed\"\ninsert_height = 1.6\n"
       "[stop]\nke_orders = 12\nmax_relax_time = 1.0\n[output]\npicture = false\n",
       "settle.toml");
-  const std::string dir = (std::filesystem::temp_directory_path() / "rods-test-analyze").string();
+  const std::string dir = rods::test::scratchDir("rods-test-analyze").string();
   std::filesystem::remove_all(dir);
   DepositionOptions o;
   o.out_dir = dir;
@@ -130,7 +131,7 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
 }
 
 TEST_CASE("averaging needs the run's final checkpoint and says so", "[analyze]") {
-  const std::string dir = (std::filesystem::temp_directory_path() / "rods-test-analyze-nockpt").string();
+  const std::string dir = rods::test::scratchDir("rods-test-analyze-nockpt").string();
   std::filesystem::remove_all(dir);
   SceneConfig c = SceneConfig::fromString(
       "[particles]\ncount = 5\naspect_ratio = 3\n[feed]\nrate = 1000\nmode = \"fixed\"\ninsert_height = 1.6\n"

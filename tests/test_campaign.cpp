@@ -1,5 +1,6 @@
 // Campaign files: a clear error for every kind of bad input, and the plan (run folders, the
 // commands of each run, what a folder's contents make of it). No simulation runs here.
+#include "test_dir.hpp"
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -51,7 +52,7 @@ std::string errorOf(const std::string& text) {
 }
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("rods_test_campaign_" + name);
+  const fs::path p = rods::test::scratchDir("rods_test_campaign_" + name);
   fs::remove_all(p);
   return p;
 }
@@ -151,7 +152,7 @@ TEST_CASE("the plan lists every run folder with its commands", "[campaign]") {
 
 TEST_CASE("a dry run prints the plan and creates nothing", "[campaign]") {
   const fs::path out = scratch("dry");
-  const fs::path file = fs::temp_directory_path() / "rods_test_campaign_dry.toml";
+  const fs::path file = rods::test::scratchDir("rods_test_campaign_dry.toml");
   std::ofstream(file) << edit("OUTDIR", out.string());
   CampaignOptions o;
   o.dry_run = true;

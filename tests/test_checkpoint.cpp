@@ -1,5 +1,6 @@
 // Checkpoints: bit-exact round trips, resume equal to an uninterrupted run (any thread counts),
 // and clear rejection of damaged, foreign or incompatible checkpoints with fallback to a good one.
+#include "test_dir.hpp"
 #include <catch2/catch.hpp>
 
 #include <hdf5.h>
@@ -37,7 +38,7 @@ SceneConfig pileScene(std::uint64_t max_steps) {
 }
 
 std::string freshDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("rods-test-ckpt-" + name);
+  const fs::path p = rods::test::scratchDir("rods-test-ckpt-" + name);
   fs::remove_all(p);
   return p.string();
 }

@@ -1,4 +1,5 @@
 // A tiny deposition end to end: the run file's contents, the XDMF index and the picture.
+#include "test_dir.hpp"
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -28,7 +29,7 @@ SceneConfig tinyScene(double relax = 0.8) {
 }  // namespace
 
 TEST_CASE("a tiny deposition writes a complete run file, XDMF and picture", "[deposition]") {
-  const std::string dir = (std::filesystem::temp_directory_path() / "rods-test-deposition").string();
+  const std::string dir = rods::test::scratchDir("rods-test-deposition").string();
   std::filesystem::remove_all(dir);
   DepositionOptions o;
   o.out_dir = dir;
@@ -77,7 +78,7 @@ TEST_CASE("a tiny deposition writes a complete run file, XDMF and picture", "[de
 
 TEST_CASE("the same scene and seed give the same deposit; threads do not matter", "[deposition]") {
   auto finalPositions = [](int threads, const std::string& name) {
-    const std::string dir = (std::filesystem::temp_directory_path() / name).string();
+    const std::string dir = rods::test::scratchDir(name).string();
     std::filesystem::remove_all(dir);
     DepositionOptions o;
     o.out_dir = dir;
@@ -96,7 +97,7 @@ TEST_CASE("the same scene and seed give the same deposit; threads do not matter"
 TEST_CASE("output.in_situ adds coordination and rotational energy to the series, through a resume",
           "[deposition][in-situ]") {
   auto run = [](const std::string& name, bool in_situ, std::uint64_t first_leg) {
-    const std::string dir = (std::filesystem::temp_directory_path() / name).string();
+    const std::string dir = rods::test::scratchDir(name).string();
     std::filesystem::remove_all(dir);
     DepositionOptions o;
     o.out_dir = dir;

@@ -3,6 +3,7 @@
 // was, no temporary left) when the file system refuses to grow a file. The refusal is real: the
 // process's file size limit (RLIMIT_FSIZE, `ulimit -f`) makes write(2) fail with EFBIG, which
 // HDF5 sees exactly as it sees ENOSPC. Also the run-folder lock and the room check's message.
+#include "test_dir.hpp"
 #include <catch2/catch.hpp>
 
 #include <signal.h>
@@ -29,7 +30,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string freshDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("rods-test-durable-" + name);
+  const fs::path p = rods::test::scratchDir("rods-test-durable-" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();

@@ -1,4 +1,5 @@
 // Packing picture (SVG) and XDMF index: structure of the written files, not their looks.
+#include "test_dir.hpp"
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -17,7 +18,7 @@ using namespace rods;
 namespace {
 
 std::filesystem::path scratchDir() {
-  const auto dir = std::filesystem::temp_directory_path() / "rods_test_picture_xdmf";
+  const auto dir = rods::test::scratchDir("rods_test_picture_xdmf");
   std::filesystem::create_directories(dir);
   return dir;
 }

@@ -1,6 +1,7 @@
 // Stability: the linear analysis behind the time-step guard, the guard on real scenes, the
 // runtime guards (energy, overlap, non-finite), and stiff and extreme cases, each of which must
 // run stably or stop with a diagnostic naming the cause.
+#include "test_dir.hpp"
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -19,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string freshDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("rods-test-stability-" + name);
+  const fs::path p = rods::test::scratchDir("rods-test-stability-" + name);
   fs::remove_all(p);
   return p.string();
 }
