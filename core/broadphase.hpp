@@ -41,7 +41,6 @@ class CellPairFinder {
   void findPairs(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
                  const std::int32_t* members, std::size_t member_count, const std::uint32_t* ids,
                  int first_mobile, std::vector<std::uint64_t>& pairs);
-  std::size_t entryCount() const { return entries_.size(); }
   std::size_t memoryBytes() const {
     return (cell_start_.capacity() + entries_.capacity() + range_.capacity() + fill_.capacity()) *
            sizeof(std::int32_t);

@@ -31,7 +31,6 @@ class SerialStepper {
     for (std::uint64_t s = 0; s < steps; ++s) step();
   }
   const StepStats& lastStats() const { return stats_; }
-  double cellSize() const { return cell_size_; }
   // Call after adding particles to the world between steps.
   void particlesChanged();
 

@@ -96,7 +96,6 @@ class File {
   void writeUInt32(const std::string& path, const std::vector<std::uint32_t>& data) { write(path, data); }
   void writeUInt64(const std::string& path, const std::vector<std::uint64_t>& data) { write(path, data); }
   std::vector<double> readReal(const std::string& path) const { return read<double>(path); }
-  std::vector<std::uint64_t> readUInt64(const std::string& path) const { return read<std::uint64_t>(path); }
   // Any element type above, rows x cols, either layout.
   template <class T>
   void write(const std::string& path, const std::vector<T>& data, std::size_t cols = 1,

@@ -688,7 +688,7 @@ GraphStepper::GraphStepper(World& world, GraphOptions options) {
   if (options.threads < 0) throw std::invalid_argument("threads must be >= 0 (0: all cores)");
   threads_ = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   impl_ = std::make_unique<Impl>(world, options, threads_);
-  impl_->features = SceneFeatures::of(world, options.analysis);
+  impl_->features = SceneFeatures::of(world);
   impl_->rebuild(threads_);
 }
 

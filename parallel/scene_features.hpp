@@ -7,13 +7,9 @@ namespace rods {
 struct SceneFeatures {
   bool friction = false;  // mu > 0: spring history (springs node) and the Coulomb branch
   bool cohesion = false;  // Bo > 0: cohesion node
-  bool walls = false;     // fixed particles take part in the broadphase
-  bool analysis = false;  // in-situ measurements: analysis node
+  // (the analysis node exists when GraphOptions::analysis asks for it)
 
-  static SceneFeatures of(const World& w, bool analysis) {
-    return SceneFeatures{w.params.hasFriction(), w.params.hasCohesion(),
-                         w.particles.first_mobile > 0, analysis};
-  }
+  static SceneFeatures of(const World& w) { return SceneFeatures{w.params.hasFriction(), w.params.hasCohesion()}; }
 };
 
 }  // namespace rods
