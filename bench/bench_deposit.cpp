@@ -11,8 +11,8 @@
 #include <cstdlib>
 
 #include "bed_cache.hpp"
-#include "graph_stepper.hpp"
 #include "feeder.hpp"
+#include "graph_stepper.hpp"
 
 using namespace rods;
 

@@ -72,14 +72,12 @@ void Feeder::gatherNeighbours(const World& w, double y_low, double y_high) {
   if (reach_.size() != w.shapes.size() || reach_known_for_ != p.size()) {
     reach_.resize(w.shapes.size());
     for (std::size_t k = 0; k < w.shapes.size(); ++k) reach_[k] = w.shapes[k].boundingRadius();
-      double mobile_reach = 0;
+    double mobile_reach = 0;
     for (int i = p.first_mobile; i < p.size(); ++i) mobile_reach = std::max(mobile_reach, reach_[p.shape[i]]);
     mobile_reach_ = mobile_reach;
     reach_known_for_ = p.size();
   }
-  walls_.clear();
-  for (int i = 0; i < p.first_mobile; ++i) walls_.push_back(i);  // always tested: a long rod fed low could cut the floor
-  wall_ends_.assign(walls_.size(), CoreEnds{});
+  wall_ends_.assign(p.first_mobile, CoreEnds{});  // the walls (particles 0.. first_mobile - 1): always tested
   placed_.clear();
   placed_ends_.clear();
   // A rod whose centre is farther in y than any candidate's reach plus its own cannot touch one
@@ -141,8 +139,9 @@ bool Feeder::fits(const World& w, const Vec2& p0, const Vec2& p1) {
   }
   for (std::size_t k = 0; k < placed_.size(); ++k)
     if (!misses(w, placed_[k], placed_ends_[k], p0, p1, mid, half)) return false;
-  for (std::size_t k = 0; k < walls_.size(); ++k)
-    if (!misses(w, walls_[k], wall_ends_[k], p0, p1, mid, half)) return false;
+  // The walls too: a long rod fed low could cut the floor.
+  for (std::size_t k = 0; k < wall_ends_.size(); ++k)
+    if (!misses(w, static_cast<int>(k), wall_ends_[k], p0, p1, mid, half)) return false;
   return true;
 }
 

@@ -71,8 +71,8 @@ class Feeder {
   // the columns it can reach.
   void gatherNeighbours(const World& w, double y_low, double y_high);
   int columnOf(double x) const;
-  std::vector<int> walls_, placed_;      // placed_: the rods this call inserted
-  std::vector<CoreEnds> wall_ends_, placed_ends_;
+  std::vector<int> placed_;              // the rods this call inserted
+  std::vector<CoreEnds> wall_ends_, placed_ends_;  // wall_ends_[i]: wall particle i
   std::vector<int> rods_;                // the gathered rods, by column
   std::vector<CoreEnds> rod_ends_;
   std::vector<int> column_start_;        // rods_ of column k: [column_start_[k], column_start_[k+1])

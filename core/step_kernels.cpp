@@ -32,18 +32,16 @@ double broadphaseSweepDiameter(const World& w) {
 }
 
 double broadphaseCellSize(const World& w, double in_diameters) {
+  const double diameter = broadphaseSweepDiameter(w);
+  if (in_diameters > 0.0) return in_diameters * diameter;
   const ParticleStore& p = w.particles;
-  double diameter = 0.0, longest = 0.0;
-  std::vector<bool> seen(w.shapes.size(), false);
+  std::vector<bool> seen(w.shapes.size(), false);  // a bounding radius per shape, not per particle
+  double longest = 0.0;
   for (int i = p.first_mobile; i < p.size(); ++i) {
     if (seen[p.shape[i]]) continue;
     seen[p.shape[i]] = true;
-    const Shape& s = w.shapes[p.shape[i]];
-    diameter = std::max(diameter, 2.0 * s.radius);
-    longest = std::max(longest, 2.0 * s.boundingRadius());
+    longest = std::max(longest, 2.0 * w.shapes[p.shape[i]].boundingRadius());
   }
-  if (diameter <= 0.0) diameter = 1.0;
-  if (in_diameters > 0.0) return in_diameters * diameter;
   return std::max(diameter, 0.7 * longest);
 }
 

@@ -47,6 +47,20 @@ std::uint64_t graphHash(World w, int steps, GraphOptions o) {
   return stateHash(w);
 }
 
+// A cohesive box fed 40 rods of d = 3 at one rod every 50 steps; w gets the box and the rod shape.
+Feeder fedBox(World& w) {
+  w.params.cohesion_force = 1e-4;
+  addBox(w, 60, 200);
+  FeedSpec f;
+  f.count = 40;
+  f.aspect_ratio = 3;
+  f.box_width = 60;
+  f.box_height = 200;
+  f.rate = 4000;  // one rod every 50 steps
+  f.max_speed = 3;
+  return Feeder(f, w.addShape(makeRod(3)));
+}
+
 std::set<std::string> stages(const GraphStepper& g) {
   std::set<std::string> s;
   for (const std::string& n : g.nodeNames()) s.insert(n.substr(0, n.find('/')));
@@ -118,16 +132,7 @@ TEST_CASE("candidate pairs kept across steps (the Verlet skin) change nothing, w
 
 TEST_CASE("the skin's pairs are found again when rods are fed in", "[graph][skin][feed]") {
   World w;
-  w.params.cohesion_force = 1e-4;
-  addBox(w, 60, 200);
-  FeedSpec f;
-  f.count = 40;
-  f.aspect_ratio = 3;
-  f.box_width = 60;
-  f.box_height = 200;
-  f.rate = 4000;
-  f.max_speed = 3;
-  Feeder feeder(f, w.addShape(makeRod(3)));
+  Feeder feeder = fedBox(w);
   World plain = w;
   Feeder plain_feeder = feeder;
   const auto run = [](World& world, Feeder& fd, double skin) {
@@ -294,16 +299,7 @@ TEST_CASE("particles added during the run (the feed) keep graph and serial ident
           "[graph][feed]") {
   auto run = [](bool graph) {
     World w;
-    w.params.cohesion_force = 1e-4;
-    addBox(w, 60, 200);
-    FeedSpec f;
-    f.count = 40;
-    f.aspect_ratio = 3;
-    f.box_width = 60;
-    f.box_height = 200;
-    f.rate = 4000;  // one rod every 50 steps
-    f.max_speed = 3;
-    Feeder feeder(f, w.addShape(makeRod(3)));
+    Feeder feeder = fedBox(w);
     feeder.feed(w, 0);
     std::unique_ptr<SerialStepper> s;
     std::unique_ptr<GraphStepper> g;
