@@ -1,7 +1,7 @@
 // What a deposition pays beyond the step (issue 15): a settled bed fed from above by the real
 // feeder, stepped by the graph stepper, against the same bed stepped alone, in the same build and
-// the same process. The feeding case starts 1000 rods behind its schedule (so every step makes
-// insertion attempts, as in a real feed that the insertion band limits) after a warm-up that fills
+// the same process. The feeding case starts 1000 rods behind its schedule (so every step at
+// which the feeder tries makes insertion attempts, as in a real feed that the insertion band limits) after a warm-up that fills
 // the band; the relaxing case stops the feed after that warm-up and lets the rods in flight land.
 // Reports particle-steps per second (over the rods present at each step) and the feeder's share.
 #include <benchmark/benchmark.h>

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "contact_geometry.hpp"
@@ -10,7 +12,11 @@
 namespace rods {
 
 Feeder::Feeder(const FeedSpec& spec, std::uint32_t rod_shape)
-    : spec_(spec), shape_(rod_shape), rng_(spec.seed) {}
+    : spec_(spec), shape_(rod_shape), rng_(spec.seed) {
+  if (spec.try_every_steps < 1)
+    throw std::invalid_argument("feeder: try_every_steps = " + std::to_string(spec.try_every_steps) +
+                                "; it must be at least 1 (1: tries at every step)");
+}
 
 double Feeder::slabTop(const World& w, std::size_t first_slab, std::vector<double>& area) const {
   constexpr double kDense = 0.3;
@@ -146,6 +152,8 @@ bool Feeder::fits(const World& w, const Vec2& p0, const Vec2& p1) {
 }
 
 int Feeder::feed(World& w, double t) {
+  // The step number decides, not a counter of the feeder's: a resumed run tries at the same steps.
+  if (spec_.try_every_steps > 1 && w.step % static_cast<std::uint64_t>(spec_.try_every_steps) != 0) return 0;
   const double d = spec_.aspect_ratio;
   const double half = 0.5 * (d - 1.0);
   const int due = std::min(spec_.count, static_cast<int>(std::floor(t * spec_.rate)) + 1);

@@ -26,6 +26,10 @@ struct FeedSpec {
   double max_speed = 0.5;
   double max_spin = 2.0;
   std::uint64_t seed = 1;
+  // Tries are made only at steps divisible by this (40 us at the default dt): a waiting rod's
+  // spot opens as the band's rods fall, far slower than a step, so trying at every step only
+  // repeats failures (it cost 5 % of a small run; rods 0.7.0). 1: every step.
+  int try_every_steps = 8;
 };
 
 class Feeder {
@@ -38,7 +42,8 @@ class Feeder {
  public:
   Feeder(const FeedSpec& spec, std::uint32_t rod_shape);
   // Inserts every rod due by time t (the k-th is due at k / rate) that finds a free spot; a rod
-  // that does not (20 tries) waits for the next call. Returns how many were inserted.
+  // that does not (20 tries) waits for the next call. Does nothing unless w.step is a multiple of
+  // spec().try_every_steps. Returns how many were inserted.
   int feed(World& w, double t);
   int inserted() const { return inserted_; }
   bool done() const { return inserted_ >= spec_.count; }

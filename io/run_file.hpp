@@ -21,7 +21,7 @@
 
 namespace rods {
 
-inline constexpr const char* kRodsVersion = "0.6.0";
+inline constexpr const char* kRodsVersion = "0.7.0";
 
 struct SeriesRow {
   double time, inserted, kinetic_energy, contacts, max_overlap, steps_per_second;

@@ -45,6 +45,34 @@ double smallestGap(const World& w, double d, int from = 0) {
 
 }  // namespace
 
+TEST_CASE("the feeder tries only at steps divisible by try_every_steps; the draws follow the steps", "[feeder]") {
+  World w;
+  addBox(w, 100, 400);
+  const std::uint32_t rod = w.addShape(makeRod(5));
+  FeedSpec f = tallBox(50, 5, 100);
+  f.try_every_steps = 8;
+  Feeder feeder(f, rod);
+  // At t = 0.05 s six rods are due; at step 3 nothing is tried, at step 8 all six enter.
+  w.step = 3;
+  CHECK(feeder.feed(w, 0.05) == 0);
+  CHECK(w.particles.mobileCount() == 0);
+  w.step = 8;
+  CHECK(feeder.feed(w, 0.05) == 6);
+  // The same six as a feeder that tries at every step: skipped steps take no draws.
+  World v;
+  addBox(v, 100, 400);
+  f.try_every_steps = 1;
+  Feeder every(f, v.addShape(makeRod(5)));
+  v.step = 3;
+  REQUIRE(every.feed(v, 0.05) == 6);
+  for (int i = w.particles.first_mobile; i < w.particles.size(); ++i) {
+    CHECK(w.particles.x[0][i] == v.particles.x[0][i]);
+    CHECK(w.particles.th[0][i] == v.particles.th[0][i]);
+  }
+  f.try_every_steps = 0;
+  CHECK_THROWS_WITH(Feeder(f, rod), Catch::Contains("try_every_steps = 0"));
+}
+
 TEST_CASE("the feed keeps its schedule in an empty box: the k-th rod enters at k / rate", "[feeder]") {
   World w;
   addBox(w, 100, 400);
