@@ -154,14 +154,23 @@ double fallTime(const SceneConfig& s) { return std::sqrt(2.0 * insertionHeightAb
 
 double landingDeadline(const SceneConfig& s) { return 2.0 * fallTime(s) + 1.0; }
 
+namespace {
+// Seconds without an insertion, while rods are due, after which the feed counts as blocked.
+double feedStallTime(const SceneConfig& scene) {
+  const double t = scene.real("stop.feed_stall_time");
+  return t > 0 ? t : landingDeadline(scene);
+}
+}  // namespace
+
 std::string stopRuleSummary(const SceneConfig& s) {
   const double fall = fallTime(s);
-  char m[400];
+  char m[600];
   std::snprintf(m, sizeof m,
                 "stop: once every rod has landed (touches something; a fall from the insertion height takes "
                 "%.2f s, the deadline is %.2f s after the last insertion), when KE/rod falls %g decades below "
-                "its peak, or %g s after the landing (stop.max_relax_time)",
-                fall, landingDeadline(s), s.real("stop.ke_orders"), s.real("stop.max_relax_time"));
+                "its peak, or %g s after the landing (stop.max_relax_time); the feed counts as blocked, and the run "
+                "ends, after %.2f s without an insertion (stop.feed_stall_time)",
+                fall, landingDeadline(s), s.real("stop.ke_orders"), s.real("stop.max_relax_time"), feedStallTime(s));
   return m;
 }
 
@@ -368,6 +377,23 @@ std::string relaxationStop(const SceneConfig& scene, const RunProgress& pr, cons
   return {};
 }
 
+// The feed's stall guard (empty: not blocked), judged at series rows: no rod could be inserted
+// for stop.feed_stall_time while some were due. In a fixed-mode cohesive run, rods that stick to
+// the side walls at the insertion height can roof the box over; nothing then falls out of the
+// band, and without this guard the run would step on forever.
+std::string feedStallStop(const SceneConfig& scene, const RunProgress& pr, const World& w, int inserted) {
+  if (pr.feed_end_time >= 0) return {};
+  const double stall = feedStallTime(scene);
+  if (w.time - pr.last_insertion_time < stall) return {};
+  char why[400];
+  std::snprintf(why, sizeof why,
+                "feed blocked: no rod could be inserted for %.2f s (stop.feed_stall_time %g s), %d of %lld rods in; "
+                "the insertion band stays covered (by a deposit grown up to the insertion line, or by rods stuck to the walls there: cohesive rods can roof the box)",
+                w.time - pr.last_insertion_time, stall, inserted,
+                static_cast<long long>(scene.integer("particles.count")));
+  return why;
+}
+
 std::string stepLimitStop(const SceneConfig& scene, const World& w) {
   const auto max_steps = static_cast<std::uint64_t>(scene.integer("stop.max_steps"));
   if (max_steps > 0 && w.step >= max_steps) return "step limit stop.max_steps = " + std::to_string(max_steps) + " reached";
@@ -386,7 +412,11 @@ std::uint64_t seriesEvery(const SceneConfig& scene) {
 // judges it: the relaxation rules at series rows only, the step limit at every step. (A checkpoint
 // is taken after the step's series row, so its progress is that row's.)
 std::string stopReasonAt(const SceneConfig& scene, const RunProgress& pr, const World& w) {
-  const std::string r = w.step % seriesEvery(scene) == 0 ? relaxationStop(scene, pr, w) : std::string();
+  std::string r;
+  if (w.step % seriesEvery(scene) == 0) {
+    r = feedStallStop(scene, pr, w, pr.feeder_inserted);
+    if (r.empty()) r = relaxationStop(scene, pr, w);
+  }
   return r.empty() ? stepLimitStop(scene, w) : r;
 }
 
@@ -516,6 +546,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
     }
     const int before = w.particles.size();
     if (!feeder.done() && feeder.feed(w, w.time) > 0) {
+      pr.last_insertion_time = w.time;
       for (int i = before; i < w.particles.size(); ++i) pr.energy_in += mechanicalEnergy(w, i);
       stepper.particlesChanged();
     }
@@ -553,6 +584,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
                      "room. The feed takes longer; lower feed.rate to what the band admits\n",
                      achievedRate(), scene.real("feed.rate"), w.time);
       }
+      stop = feedStallStop(scene, pr, w, feeder.inserted());
       if (pr.feed_end_time >= 0 && pr.landed_time < 0) {
         // The clock starts when the deposit has received the last rod (or at the deadline, for
         // rods that never come to touch anything).

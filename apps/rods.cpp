@@ -42,6 +42,8 @@ int report(const rods::DepositionResult& r, const std::string& run) {
     return 128 + r.signal;
   }
   std::printf("stopped: %s\n", r.stop_reason.c_str());
+  if (!r.settlement.settled && r.inserted < r.count)
+    std::printf("the feed stopped at %d of %d rods: the final state is a partial deposit\n", r.inserted, r.count);
   if (!r.settlement.settled)
     std::printf("NOT SETTLED: %d rods in flight, KE fell %.2f of %g decades: the final state is not a packing "
                 "(raise stop.max_relax_time and continue with: rods resume %s)\n",

@@ -31,6 +31,12 @@ void serializeFormat2(Archive& ar, RunProgress& p) {
   ar(p.landed_time);
 }
 
+// What format 3 added, after format 2.
+template <class Archive>
+void serializeFormat3(Archive& ar, RunProgress& p) {
+  ar(p.last_insertion_time);
+}
+
 namespace {
 
 constexpr const char* kFormatName = "rods-checkpoint";
@@ -138,6 +144,7 @@ void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgre
       ar(w.params, w.integrator, w.gear_c0, w.shapes, p.first_mobile, w.step, w.time, progress);
       RunProgress copy = progress;
       serializeFormat2(ar, copy);
+      serializeFormat3(ar, copy);
     }
     const std::string g = graph.str();
     Writer out{f, hash};
@@ -227,6 +234,8 @@ Checkpoint readCheckpoint(const std::string& path) {
       ar(w.params, w.integrator, w.gear_c0, w.shapes, p.first_mobile, w.step, w.time, c.progress);
       if (version >= 2) serializeFormat2(ar, c.progress);
       else c.progress.landed_time = c.progress.feed_end_time;  // format 1: the clock started at the last insertion
+      if (version >= 3) serializeFormat3(ar, c.progress);
+      else c.progress.last_insertion_time = w.time;  // formats 1-2: the stall guard's clock starts here
     }
     const auto n = static_cast<std::size_t>(f.attributeInt("/", "particles"));
     const auto m = static_cast<std::size_t>(f.attributeInt("/", "contacts"));

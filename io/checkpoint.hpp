@@ -15,7 +15,7 @@
 namespace rods {
 
 // 2: RunProgress gained landed_time (format 1 files are read with landed_time = feed_end_time).
-inline constexpr std::int64_t kCheckpointFormat = 2;
+inline constexpr std::int64_t kCheckpointFormat = 3;
 
 // What a deposition carries besides the world, and where its output file stood.
 struct RunProgress {
@@ -27,6 +27,9 @@ struct RunProgress {
   // insertion with no rod in flight (every rod touching something), or the landing deadline.
   double landed_time = -1;
   double ke_ref = -1;              // peak KE/rod since landed_time
+  // Time of the newest insertion: the feed's stall guard (stop.feed_stall_time; format 3; older
+  // checkpoints take their own time, so the guard's clock restarts there).
+  double last_insertion_time = 0;
   double ke = 0;                   // KE/rod at the last series row
   double wall_seconds = 0;         // wall time of all sessions up to the checkpoint
   double energy_in = 0;            // KE + PE of every rod when inserted (the energy guard)

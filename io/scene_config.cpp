@@ -41,6 +41,10 @@ std::vector<ParamSpec> makeTable() {
       {"feed.max_spin", 2.0, "initial angular velocity uniform in [-max_spin, max_spin]", 0, inf},
       {"stop.ke_orders", 4.0, "relax until KE/rod fell this many decades below its peak after the last rod landed", 0, 30, true},
       {"stop.max_relax_time", 5.0, "cap on the relaxation after the last rod landed (s)", 0, inf, true},
+      {"stop.feed_stall_time", 0.0,
+       "end the run (not settled) when no rod could be inserted for this long (s); 0: twice the fall from the "
+       "insertion height plus 1 s",
+       0, inf},
       {"stop.max_overlap", 0.05, "stop with a diagnostic when an overlap exceeds this (widths)", 0, 1, true},
       {"stop.max_steps", I{0}, "stop after this many time steps in all (0: no limit)", 0, 9.2e18},
       {"checkpoint.every_minutes", 10.0, "wall-clock minutes between checkpoints (0: none by time)", 0, inf},

@@ -142,6 +142,8 @@ TEST_CASE("a checkpoint restores the world bit-exactly and continues identically
   pr.feed_end_time = 0.04;
   pr.ke_ref = 1.5e-3;
   pr.ke = 2.5e-4;
+  pr.landed_time = 0.07;
+  pr.last_insertion_time = 0.035;
   pr.wall_seconds = 12.5;
   pr.series_rows = 7;
   pr.snapshots = 3;
@@ -185,6 +187,8 @@ TEST_CASE("a checkpoint restores the world bit-exactly and continues identically
   CHECK(c.progress.feeder_inserted == pr.feeder_inserted);
   CHECK(c.progress.feeder_random == pr.feeder_random);
   CHECK(c.progress.ke_ref == pr.ke_ref);
+  CHECK(c.progress.landed_time == pr.landed_time);
+  CHECK(c.progress.last_insertion_time == pr.last_insertion_time);  // format 3
   CHECK(c.progress.series_rows == 7);
   CHECK(c.scene_toml == scene.toToml());
 
@@ -245,7 +249,7 @@ TEST_CASE("bad checkpoints are rejected with the file and the problem", "[checkp
 
   const std::string future = copy("future.h5");
   h5::File(future, h5::File::ReadWrite).setAttribute("/", "format_version", std::int64_t{99});
-  CHECK_THAT(rejection(future), Catch::Contains("format version 99") && Catch::Contains("reads versions 1 to 2"));
+  CHECK_THAT(rejection(future), Catch::Contains("format version 99") && Catch::Contains("reads versions 1 to 3"));
 
   CHECK_THAT(rejection(dir + "/run.h5"), Catch::Contains("not a rods checkpoint"));
   CHECK_THAT(rejection(dir + "/missing.h5"), Catch::Contains("no such file"));

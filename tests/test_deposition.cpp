@@ -148,3 +148,47 @@ TEST_CASE("output.in_situ cannot change on resume", "[deposition][in-situ]") {
   CHECK_FALSE(changeableOnResume("output.in_situ"));
   CHECK(changeableOnResume("output.picture"));
 }
+
+TEST_CASE("a feed that the deposit blocks ends the run, not settled, and a longer stall time resumes it",
+          "[deposition][stall]") {
+  // Rods inserted 1 w above the floor: once the first layer covers the insertion band, no rod
+  // fits and none falls out of the way. The guard ends the run 0.3 s after the last insertion.
+  const std::string dir = rods::test::scratchDir("rods-test-stall").string();
+  std::filesystem::remove_all(dir);
+  SceneConfig c = SceneConfig::fromString(
+      "[particles]\ncount = 150\naspect_ratio = 2\n"
+      "[feed]\nrate = 300\nmode = \"fixed\"\ninsert_height = 1.0\n"
+      "[stop]\nfeed_stall_time = 0.3\n"
+      "[output]\npicture = false\nsnapshot_interval = 1.0\n",
+      "stall.toml");
+  DepositionOptions o;
+  o.out_dir = dir;
+  o.quiet = true;
+  o.threads = 1;
+  const DepositionResult r = runDeposition(c, o);
+  INFO(r.stop_reason);
+  CHECK(r.stop_reason.find("feed blocked") != std::string::npos);
+  CHECK(r.inserted > 10);
+  CHECK(r.inserted < 150);
+  CHECK_FALSE(r.settlement.settled);
+  h5::File f(r.run_file, h5::File::ReadOnly);
+  CHECK(f.attributeInt("/final", "settled") == 0);
+  CHECK(f.attributeText("/final", "stop_reason").find("feed blocked") != std::string::npos);
+  // The last rod went in at least 0.3 s before the end (series rows every 0.01 s).
+  const std::vector<double> t = f.readReal("/series/time"), n = f.readReal("/series/inserted");
+  REQUIRE(t.size() > 40);
+  std::size_t last_change = 0;
+  for (std::size_t k = 1; k < n.size(); ++k)
+    if (n[k] != n[k - 1]) last_change = k;
+  CHECK(t.back() - t[last_change] >= 0.3 - 0.011);
+  CHECK(t.back() - t[last_change] <= 0.3 + 0.011);
+
+  // Resumed with the same settings, it is finished; with a longer stall time, it goes on.
+  const DepositionResult same = resumeDeposition(dir, {}, o);
+  CHECK(same.already_finished);
+  const DepositionResult longer = resumeDeposition(dir, {"stop.feed_stall_time=0.5", "stop.max_steps=" +
+                                                          std::to_string(r.steps + 20000)}, o);
+  CHECK_FALSE(longer.already_finished);
+  CHECK(longer.steps > r.steps);
+}
+
