@@ -250,9 +250,7 @@ Feeder feederFor(const SceneConfig& scene, const World& w) {
 }
 
 void finishOutputs(const Session& s, RunFile& out, DepositionResult& res) {
-  std::vector<XdmfSnapshot> snaps = out.snapshots();
-  snaps.push_back({"/final", s.world.time, static_cast<std::size_t>(s.world.particles.mobileCount())});
-  writeXdmf(res.xdmf_file, std::filesystem::path(res.run_file).filename().string(), snaps);
+  writeXdmf(res.xdmf_file, std::filesystem::path(res.run_file).filename().string(), out.xdmfIndex());
   if (!s.scene.flag("output.picture")) {
     res.picture_file.clear();
     return;

@@ -44,6 +44,8 @@ template <class T> hid_t memoryType();
 template <class T> hid_t fileType();
 template <> inline hid_t memoryType<double>() { return H5T_NATIVE_DOUBLE; }
 template <> inline hid_t fileType<double>() { return H5T_IEEE_F64LE; }
+template <> inline hid_t memoryType<float>() { return H5T_NATIVE_FLOAT; }
+template <> inline hid_t fileType<float>() { return H5T_IEEE_F32LE; }
 template <> inline hid_t memoryType<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 template <> inline hid_t fileType<std::uint8_t>() { return H5T_STD_U8LE; }
 template <> inline hid_t memoryType<std::uint16_t>() { return H5T_NATIVE_UINT16; }

@@ -1,5 +1,6 @@
 #include "packing_svg.hpp"
 
+#include "core_geometry.hpp"
 #include "xml_escape.hpp"
 
 #include <algorithm>
@@ -69,21 +70,7 @@ std::string hslColor(double hue_deg, double lightness) {
 constexpr double kLightness = 0.45;
 
 std::string orientationColor(double theta) {
-  double t = std::fmod(theta, std::numbers::pi);
-  if (t < 0) t += std::numbers::pi;
-  if (!(t < std::numbers::pi)) t = 0;  // fmod rounding, or a NaN angle
-  return hslColor(t / std::numbers::pi * 360.0, kLightness);
-}
-
-// Core vertices of particle i in the world frame.
-void worldVertices(const World& w, int i, std::vector<Vec2>& out) {
-  const ParticleStore& p = w.particles;
-  const Shape& s = w.shapes[p.shape[i]];
-  const double c = std::cos(p.angle(i)), sn = std::sin(p.angle(i));
-  const Vec2 pos = p.position(i);
-  out.clear();
-  for (const Vec2& v : s.vertices)
-    out.emplace_back(pos.x() + c * v.x() - sn * v.y(), pos.y() + sn * v.x() + c * v.y());
+  return hslColor(wrappedOrientation(theta) / std::numbers::pi * 360.0, kLightness);
 }
 
 // One element per particle; coordinates are world coordinates (the enclosing group flips y).

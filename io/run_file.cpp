@@ -10,6 +10,8 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "contact_network.hpp"
+#include "core_geometry.hpp"
 #include "durable_file.hpp"
 #include "feature_key.hpp"
 #include "hash64.hpp"
@@ -18,6 +20,9 @@
 namespace rods {
 
 namespace {
+// Drawing data (core/ and the network) needs no double precision: float32 halves its size.
+std::vector<float> asFloats(const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); }
+
 const char* kSeries[] = {"time", "inserted", "kinetic_energy", "contacts", "max_overlap", "steps_per_second",
                          "coordination", "kinetic_rotational"};
 constexpr std::size_t kBaseSeries = 6;  // the rest only with output.in_situ
@@ -49,7 +54,12 @@ RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path
   writeScene(scene);
   for (const std::string& name : file_.children("/snapshots")) {
     const std::string g = "/snapshots/" + name;
-    snapshots_.push_back({g, file_.attributeReal(g, "time"), static_cast<std::size_t>(file_.attributeInt(g, "count"))});
+    XdmfSnapshot snap{g, file_.attributeReal(g, "time"), static_cast<std::size_t>(file_.attributeInt(g, "count"))};
+    if (file_.exists(g + "/core/points")) {  // run files before rods 0.7 have none
+      snap.core_points = file_.length(g + "/core/points") / 2;
+      snap.core_cells = file_.length(g + "/core/cells");
+    }
+    snapshots_.push_back(snap);
   }
   series_rows_ = file_.exists("/series/time") ? file_.length("/series/time") : 0;
   file_.flush();
@@ -192,7 +202,7 @@ void RunFile::writeScene(const SceneConfig& scene) {
   }
 }
 
-void RunFile::writeParticles(const World& w, const std::string& g) {
+XdmfSnapshot RunFile::writeParticles(const World& w, const std::string& g) {
   const ParticleStore& p = w.particles;
   const double dt = w.params.dt;
   const int m0 = p.first_mobile, n = p.mobileCount();
@@ -219,13 +229,29 @@ void RunFile::writeParticles(const World& w, const std::string& g) {
   file_.setAttribute(g, "time", w.time);
   file_.setAttribute(g, "step", static_cast<std::int64_t>(w.step));
   file_.setAttribute(g, "count", static_cast<std::int64_t>(n));
+  const CoreGeometry core = coreGeometry(w, m0, p.size());
+  writeCores(core, g + "/core");
+  file_.write(g + "/core/orientation", asFloats(core.orientation));
+  return {g, w.time, static_cast<std::size_t>(n), core.radius.size(), core.cells.size()};
+}
+
+void RunFile::writeCores(const CoreGeometry& core, const std::string& g) {
+  file_.createGroup(g);
+  file_.write(g + "/points", asFloats(core.points), 2);
+  file_.write(g + "/radius", asFloats(core.radius));
+  file_.write(g + "/cells", core.cells);
+}
+
+XdmfIndex RunFile::xdmfIndex() const {
+  XdmfIndex index{snapshots_, walls_, network_};
+  if (final_) index.snapshots.push_back(*final_);
+  return index;
 }
 
 void RunFile::writeSnapshot(const World& w) {
   char name[32];
   std::snprintf(name, sizeof name, "/snapshots/%06zu", snapshots_.size());
-  writeParticles(w, name);
-  snapshots_.push_back({name, w.time, static_cast<std::size_t>(w.particles.mobileCount())});
+  snapshots_.push_back(writeParticles(w, name));
   flush();
 }
 
@@ -285,7 +311,7 @@ Settlement Settlement::of(const h5::File& f) {
 
 void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds,
                          const Settlement& settlement) {
-  writeParticles(w, "/final");
+  final_ = writeParticles(w, "/final");
   file_.setAttribute("/final", "stop_reason", stop_reason);
   file_.setAttribute("/final", "settled", std::int64_t{settlement.settled});
   file_.setAttribute("/final", "rods_in_flight", std::int64_t{settlement.rods_in_flight});
@@ -315,6 +341,16 @@ void RunFile::writeFinal(const World& w, const std::string& stop_reason, double 
   file_.writeReal("/final/contacts/point", point, 2);
   file_.writeReal("/final/contacts/overlap", overlap);
   file_.writeReal("/final/contacts/force", force, 2);
+  // The network as lines for viewers (run.xmf's "contacts" grid).
+  const ContactNetwork net = contactNetwork(w);
+  std::vector<std::uint32_t> line_nodes(3 * n);
+  for (std::size_t k = 0; k < line_nodes.size(); ++k) line_nodes[k] = static_cast<std::uint32_t>(k);
+  file_.writeReal("/final/contacts/network_points", net.points, 2);
+  file_.write("/final/contacts/network_cells", line_nodes, 3);
+  file_.writeReal("/final/contacts/normal_force", net.normal_force);
+  file_.writeReal("/final/contacts/tangential_force", net.tangential_force);
+  file_.write("/final/contacts/cohesive", net.cohesive);
+  network_ = {"/final/contacts", n};
   // Walls, so that readers can draw the box: endpoints (m x 4) and radius (m).
   const ParticleStore& p = w.particles;
   std::vector<double> ends, radius;
@@ -329,6 +365,9 @@ void RunFile::writeFinal(const World& w, const std::string& stop_reason, double 
   }
   file_.writeReal("/final/walls/endpoints", ends, 4);
   file_.writeReal("/final/walls/radius", radius);
+  const CoreGeometry walls = coreGeometry(w, 0, p.first_mobile);
+  writeCores(walls, "/final/walls/core");
+  walls_ = {"/final/walls", static_cast<std::size_t>(p.first_mobile), walls.radius.size(), walls.cells.size()};
   flush();
 }
 

@@ -3,17 +3,21 @@
 //   /                 attrs: program, version, created, run_id; scene_toml (the effective scene)
 //   /scene            attrs: every scene parameter
 //   /snapshots/NNNNNN attrs time, step, count; position (n x 2), velocity (n x 2), theta, omega,
-//                     aspect_ratio (n), id (n, uint32)
+//                     aspect_ratio (n), id (n, uint32); core/ points, radius, cells,
+//                     orientation: the cores for viewers (core_geometry.hpp, run.xmf)
 //   /series/<name>    1D extendible: time, inserted, kinetic_energy, contacts, max_overlap,
 //                     steps_per_second [, coordination, kinetic_rotational with output.in_situ]
 //   /final            the last state (as a snapshot; attrs stop_reason, wall_seconds, state_hash) plus /final/contacts: key, a, b (ids),
-//                     normal (n x 2), point (n x 2), overlap, force (n x 2)
+//                     normal (n x 2), point (n x 2), overlap, force (n x 2), and the network
+//                     as lines (contact_network.hpp); /final/walls: endpoints, radius, core/
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "core_geometry.hpp"
 #include "hdf5_file.hpp"
 #include "scene_config.hpp"
 #include "world.hpp"
@@ -96,14 +100,21 @@ class RunFile {
   void markUnstable(const std::string& diagnostic);
   std::size_t seriesRows() const { return series_rows_ + pending_.size(); }
   const std::vector<XdmfSnapshot>& snapshots() const { return snapshots_; }
+  // What run.xmf shows: the snapshots, then (once writeFinal ran) the final state, the walls and
+  // the final contact network.
+  XdmfIndex xdmfIndex() const;
   const std::string& path() const { return file_.path(); }
 
  private:
-  void writeParticles(const World& w, const std::string& group);
+  XdmfSnapshot writeParticles(const World& w, const std::string& group);
+  void writeCores(const CoreGeometry& core, const std::string& group);
   void writeScene(const SceneConfig& scene);
   void writePendingSeries();
   h5::File file_;
   std::vector<XdmfSnapshot> snapshots_;
+  std::optional<XdmfSnapshot> final_;  // written by writeFinal
+  XdmfWalls walls_;
+  XdmfNetwork network_;
   bool in_situ_ = false;            // the in-situ series columns exist
   std::size_t series_rows_ = 0;     // rows in the file
   std::vector<SeriesRow> pending_;  // rows not written yet

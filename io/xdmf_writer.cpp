@@ -49,60 +49,111 @@ std::string normalizedGroup(const std::string& group) {
   return g;
 }
 
-void appendDataItem(std::ostringstream& out, const std::string& dims, const char* number_type,
-                    int precision, const std::string& ref) {
-  out << "          <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << number_type
-      << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << ref << "</DataItem>\n";
+// How a dataset's numbers are stored, as XDMF names them.
+struct NumberFormat {
+  const char* type;
+  int precision;
+};
+constexpr NumberFormat kFloat64{"Float", 8}, kFloat32{"Float", 4}, kUInt32{"UInt", 4}, kUInt8{"UChar", 1};
+
+// Appends the grids of one XDMF file, all referring to datasets of one HDF5 file.
+class GridText {
+ public:
+  explicit GridText(const std::string& h5_file_name) : file_(xmlEscaped(h5_file_name)) {}
+  std::ostringstream out;
+
+  void dataItem(const std::string& dims, NumberFormat f, const std::string& dataset) {
+    out << "          <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << f.type << "\" Precision=\""
+        << f.precision << "\" Format=\"HDF\">" << file_ << ":" << xmlEscaped(dataset) << "</DataItem>\n";
+  }
+  // Mixed cells from a connectivity dataset of `values` numbers.
+  void mixedTopology(std::size_t cells, std::size_t values, const std::string& dataset) {
+    out << "        <Topology TopologyType=\"Mixed\" NumberOfElements=\"" << cells << "\">\n";
+    dataItem(std::to_string(values), kUInt32, dataset);
+    out << "        </Topology>\n";
+  }
+  void polylineTopology(std::size_t cells, int nodes, const std::string& dataset) {
+    out << "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << cells << "\" NodesPerElement=\""
+        << nodes << "\">\n";
+    dataItem(std::to_string(cells) + " " + std::to_string(nodes), kUInt32, dataset);
+    out << "        </Topology>\n";
+  }
+  void geometry(std::size_t points, NumberFormat f, const std::string& dataset) {
+    out << "        <Geometry GeometryType=\"XY\">\n";
+    dataItem(std::to_string(points) + " 2", f, dataset);
+    out << "        </Geometry>\n";
+  }
+  // A 1-column dataset as a Scalar, a 2-column one as a Matrix (XDMF vectors need 3
+  // components; a 2-column matrix shows as a 2-component array).
+  void attribute(const char* name, const char* center, std::size_t rows, bool two_columns, NumberFormat f,
+                 const std::string& dataset) {
+    out << "        <Attribute Name=\"" << name << "\" AttributeType=\"" << (two_columns ? "Matrix" : "Scalar")
+        << "\" Center=\"" << center << "\">\n";
+    dataItem(std::to_string(rows) + (two_columns ? " 2" : ""), f, dataset);
+    out << "        </Attribute>\n";
+  }
+
+ private:
+  std::string file_;
+};
+
+// The per-particle datasets every snapshot holds.
+void particleAttributes(GridText& t, const char* center, const std::string& g, std::size_t n) {
+  t.attribute("theta", center, n, false, kFloat64, g + "/theta");
+  t.attribute("omega", center, n, false, kFloat64, g + "/omega");
+  t.attribute("aspect_ratio", center, n, false, kFloat64, g + "/aspect_ratio");
+  t.attribute("id", center, n, false, kUInt32, g + "/id");
+  t.attribute("velocity", center, n, true, kFloat64, g + "/velocity");
 }
 
-}  // namespace
+void coreGrid(GridText& t, const std::string& g, std::size_t n, std::size_t points, std::size_t cells) {
+  t.mixedTopology(n, cells, g + "/core/cells");
+  t.geometry(points, kFloat32, g + "/core/points");
+  t.attribute("radius", "Node", points, false, kFloat32, g + "/core/radius");
+}
 
-void writeXdmf(const std::string& xdmf_path, const std::string& h5_file_name,
-               const std::vector<XdmfSnapshot>& snapshots) {
-  const std::string file = xmlEscaped(h5_file_name);
-  std::ostringstream out;
-  out << "<?xml version=\"1.0\" ?>\n"
-      << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-      << "<Xdmf Version=\"2.0\">\n"
-      << "  <Domain>\n"
-      << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (const XdmfSnapshot& s : snapshots) {
-    const std::string g = xmlEscaped(normalizedGroup(s.group));
-    const std::string n = std::to_string(s.count);
-    const std::string n2 = n + " 2";
-    out << "      <Grid Name=\"" << g.substr(1) << "\" GridType=\"Uniform\">\n"
-        << "        <Time Value=\"" << exactNumber(s.time) << "\"/>\n"
-        // Points need no connectivity: Polyvertex with one node per element is implicit.
-        << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
-        << "\" NodesPerElement=\"1\"/>\n"
-        << "        <Geometry GeometryType=\"XY\">\n";
-    appendDataItem(out, n2, "Float", 8, file + ":" + g + "/position");
-    out << "        </Geometry>\n";
-    struct Attr {
-      const char* name;
-      const char* type;
-      const char* number_type;
-      int precision;
-      bool two_columns;
-    };
-    static const Attr kAttrs[] = {{"theta", "Scalar", "Float", 8, false},
-                                  {"omega", "Scalar", "Float", 8, false},
-                                  {"aspect_ratio", "Scalar", "Float", 8, false},
-                                  {"id", "Scalar", "UInt", 4, false},
-                                  {"velocity", "Matrix", "Float", 8, true}};
-    for (const Attr& a : kAttrs) {
-      out << "        <Attribute Name=\"" << a.name << "\" AttributeType=\"" << a.type
-          << "\" Center=\"Node\">\n";
-      appendDataItem(out, a.two_columns ? n2 : n, a.number_type, a.precision,
-                     file + ":" + g + "/" + a.name);
-      out << "        </Attribute>\n";
-    }
-    out << "      </Grid>\n";
+void snapshotGrid(GridText& t, const XdmfSnapshot& s, const std::string& g) {
+  t.out << "      <Grid Name=\"" << xmlEscaped(g.substr(1)) << "\" GridType=\"Uniform\">\n"
+        << "        <Time Value=\"" << exactNumber(s.time) << "\"/>\n";
+  if (s.core_points > 0) {
+    coreGrid(t, g, s.count, s.core_points, s.core_cells);
+    t.attribute("orientation", "Cell", s.count, false, kFloat32, g + "/core/orientation");
+    particleAttributes(t, "Cell", g, s.count);
+  } else {
+    // Points need no connectivity: Polyvertex with one node per element is implicit.
+    t.out << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << s.count
+          << "\" NodesPerElement=\"1\"/>\n";
+    t.geometry(s.count, kFloat64, g + "/position");
+    particleAttributes(t, "Node", g, s.count);
   }
-  out << "    </Grid>\n  </Domain>\n</Xdmf>\n";
+  t.out << "      </Grid>\n";
+}
 
-  const std::string text = out.str();
-  const std::string tmp = xdmf_path + ".tmp";
+void wallsGrid(GridText& t, const XdmfWalls& w) {
+  const std::string g = normalizedGroup(w.group);
+  t.out << "    <Grid Name=\"walls\" GridType=\"Uniform\">\n";
+  coreGrid(t, g, w.count, w.core_points, w.core_cells);
+  t.out << "    </Grid>\n";
+}
+
+void contactsGrid(GridText& t, const XdmfNetwork& c) {
+  const std::string g = normalizedGroup(c.group);
+  const std::size_t m = c.count;
+  t.out << "    <Grid Name=\"contacts\" GridType=\"Uniform\">\n";
+  t.polylineTopology(m, 3, g + "/network_cells");
+  t.geometry(3 * m, kFloat64, g + "/network_points");
+  t.attribute("normal_force", "Cell", m, false, kFloat64, g + "/normal_force");
+  t.attribute("tangential_force", "Cell", m, false, kFloat64, g + "/tangential_force");
+  t.attribute("cohesive", "Cell", m, false, kUInt8, g + "/cohesive");
+  t.attribute("overlap", "Cell", m, false, kFloat64, g + "/overlap");
+  t.attribute("a", "Cell", m, false, kUInt32, g + "/a");
+  t.attribute("b", "Cell", m, false, kUInt32, g + "/b");
+  t.attribute("force", "Cell", m, true, kFloat64, g + "/force");
+  t.out << "    </Grid>\n";
+}
+
+void writeAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
     if (!f) throw std::runtime_error("writeXdmf: cannot open " + tmp + " for writing");
@@ -113,10 +164,30 @@ void writeXdmf(const std::string& xdmf_path, const std::string& h5_file_name,
       throw std::runtime_error("writeXdmf: failed writing " + tmp);
     }
   }
-  if (std::rename(tmp.c_str(), xdmf_path.c_str()) != 0) {
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
-    throw std::runtime_error("writeXdmf: cannot rename " + tmp + " to " + xdmf_path);
+    throw std::runtime_error("writeXdmf: cannot rename " + tmp + " to " + path);
   }
+}
+
+}  // namespace
+
+void writeXdmf(const std::string& xdmf_path, const std::string& h5_file_name, const XdmfIndex& index) {
+  GridText t(h5_file_name);
+  t.out << "<?xml version=\"1.0\" ?>\n"
+        << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+        << "<Xdmf Version=\"2.0\">\n"
+        << "  <Domain>\n"
+        << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const XdmfSnapshot& s : index.snapshots) {
+    const std::string g = normalizedGroup(s.group);  // a bad name is an error even where left out
+    if (s.count > 0) snapshotGrid(t, s, g);
+  }
+  t.out << "    </Grid>\n";
+  if (index.walls.count > 0) wallsGrid(t, index.walls);
+  if (index.contacts.count > 0) contactsGrid(t, index.contacts);
+  t.out << "  </Domain>\n</Xdmf>\n";
+  writeAtomically(xdmf_path, t.out.str());
 }
 
 std::vector<std::string> xdmfReferencedDatasets(const std::string& xdmf_path) {

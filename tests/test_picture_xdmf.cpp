@@ -108,39 +108,83 @@ TEST_CASE("packing SVG reports an unwritable path", "[io][svg]") {
                   std::invalid_argument);
 }
 
-TEST_CASE("XDMF temporal collection references every snapshot dataset", "[io][xdmf]") {
+TEST_CASE("XDMF index: rods as lines per snapshot, walls and the contact network", "[io][xdmf]") {
   const auto path = scratchDir() / "run.xdmf";
-  const std::vector<XdmfSnapshot> snaps = {{"/step_00000000", 0.0, 10},
-                                           {"step_00000100", 0.25, 12}};
-  writeXdmf(path.string(), "run.h5", snaps);
+  XdmfIndex index;
+  index.snapshots = {{"/snapshots/000000", 0.0, 0, 0, 0},      // nothing inserted yet: left out
+                     {"snapshots/000001", 0.25, 10, 20, 40},   // 10 rods
+                     {"/old", 0.5, 12},                        // before rods 0.7: no core/
+                     {"/final", 1.0, 12, 25, 49}};             // 11 rods and a triangle
+  index.walls = {"/final/walls", 3, 6, 12};
+  index.contacts = {"/final/contacts", 7};
+  writeXdmf(path.string(), "run.h5", index);
   const std::string xml = slurp(path);
 
   CHECK(!std::filesystem::exists(path.string() + ".tmp"));
   CHECK(xml.find("CollectionType=\"Temporal\"") != std::string::npos);
-  CHECK(countOf(xml, "<Time ") == 2);
-  CHECK(xml.find("<Time Value=\"0\"/>") != std::string::npos);
+  CHECK(countOf(xml, "<Time ") == 3);
+  CHECK(xml.find("<Time Value=\"0\"/>") == std::string::npos);
   CHECK(xml.find("<Time Value=\"0.25\"/>") != std::string::npos);
-  CHECK(xml.find("NumberOfElements=\"10\"") != std::string::npos);
-  CHECK(xml.find("NumberOfElements=\"12\"") != std::string::npos);
-  CHECK(xml.find("run.h5:/step_00000100/position") != std::string::npos);
-  CHECK(countOf(xml, "GeometryType=\"XY\"") == 2);
-  CHECK(countOf(xml, "AttributeType=\"Matrix\"") == 2);
+  CHECK(xml.find("<Time Value=\"1\"/>") != std::string::npos);
+  // Snapshots with cores: Mixed cells from core/cells, float32 points, radius on the points.
+  CHECK(countOf(xml, "TopologyType=\"Mixed\"") == 3);  // two snapshots and the walls
+  CHECK(xml.find("TopologyType=\"Mixed\" NumberOfElements=\"10\"") != std::string::npos);
+  CHECK(xml.find("<DataItem Dimensions=\"40\" NumberType=\"UInt\" Precision=\"4\" Format=\"HDF\">"
+                 "run.h5:/snapshots/000001/core/cells</DataItem>") != std::string::npos);
+  CHECK(xml.find("<DataItem Dimensions=\"20 2\" NumberType=\"Float\" Precision=\"4\" Format=\"HDF\">"
+                 "run.h5:/snapshots/000001/core/points</DataItem>") != std::string::npos);
+  CHECK(countOf(xml, "<Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">") == 3);
+  CHECK(countOf(xml, "<Attribute Name=\"orientation\" AttributeType=\"Scalar\" Center=\"Cell\">") == 2);
+  CHECK(countOf(xml, "<Attribute Name=\"theta\" AttributeType=\"Scalar\" Center=\"Cell\">") == 2);
+  // The old snapshot stays a cloud of centres with its data on the points.
+  CHECK(xml.find("TopologyType=\"Polyvertex\" NumberOfElements=\"12\"") != std::string::npos);
+  CHECK(countOf(xml, "<Attribute Name=\"theta\" AttributeType=\"Scalar\" Center=\"Node\">") == 1);
+  CHECK(countOf(xml, "AttributeType=\"Matrix\"") == 3 + 1);  // velocity x 3, the contact force
+  // Walls and contacts are grids of their own, without time.
+  CHECK(xml.find("<Grid Name=\"walls\" GridType=\"Uniform\">") != std::string::npos);
+  CHECK(xml.find("<Grid Name=\"contacts\" GridType=\"Uniform\">") != std::string::npos);
+  CHECK(xml.find("TopologyType=\"Polyline\" NumberOfElements=\"7\" NodesPerElement=\"3\"") != std::string::npos);
+  CHECK(xml.find("Dimensions=\"21 2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
+                 "run.h5:/final/contacts/network_points") != std::string::npos);
+  CHECK(xml.find("NumberType=\"UChar\" Precision=\"1\" Format=\"HDF\">run.h5:/final/contacts/cohesive") !=
+        std::string::npos);
 
   std::vector<std::string> expected;
-  for (const char* g : {"/step_00000000", "/step_00000100"})
-    for (const char* d : {"position", "velocity", "theta", "omega", "aspect_ratio", "id"})
+  for (const char* g : {"/snapshots/000001", "/final"}) {
+    for (const char* d : {"core/cells", "core/points", "core/radius", "core/orientation", "theta", "omega",
+                          "aspect_ratio", "id", "velocity"})
       expected.push_back(std::string(g) + "/" + d);
+  }
+  for (const char* d : {"position", "velocity", "theta", "omega", "aspect_ratio", "id"})
+    expected.push_back(std::string("/old/") + d);
+  for (const char* d : {"cells", "points", "radius"}) expected.push_back(std::string("/final/walls/core/") + d);
+  for (const char* d : {"network_cells", "network_points", "normal_force", "tangential_force", "cohesive",
+                        "overlap", "a", "b", "force"})
+    expected.push_back(std::string("/final/contacts/") + d);
   std::vector<std::string> got = xdmfReferencedDatasets(path.string());
   std::sort(expected.begin(), expected.end());
   std::sort(got.begin(), got.end());
   CHECK(got == expected);
+
+  SECTION("no walls and no contacts: no grids for them") {
+    index.walls.count = 0;
+    index.contacts.count = 0;
+    writeXdmf(path.string(), "run.h5", index);
+    const std::string bare = slurp(path);
+    CHECK(bare.find("Name=\"walls\"") == std::string::npos);
+    CHECK(bare.find("Name=\"contacts\"") == std::string::npos);
+    CHECK(countOf(bare, "<Time ") == 3);
+  }
 }
 
 TEST_CASE("XDMF writer rejects bad input and reports an unwritable path", "[io][xdmf]") {
   const std::string bad = "/nonexistent-dir/run.xdmf";
-  CHECK_THROWS_AS(writeXdmf(bad, "run.h5", {{"/s", 0.0, 1}}), std::runtime_error);
-  CHECK_THROWS_WITH(writeXdmf(bad, "run.h5", {{"/s", 0.0, 1}}), Catch::Contains(bad));
-  CHECK_THROWS_AS(writeXdmf((scratchDir() / "e.xdmf").string(), "run.h5", {{"", 0.0, 1}}),
-                  std::invalid_argument);
+  const XdmfIndex one{{{"/s", 0.0, 1}}, {}, {}};
+  CHECK_THROWS_AS(writeXdmf(bad, "run.h5", one), std::runtime_error);
+  CHECK_THROWS_WITH(writeXdmf(bad, "run.h5", one), Catch::Contains(bad));
+  const XdmfIndex unnamed{{{"", 0.0, 0}}, {}, {}};
+  CHECK_THROWS_AS(writeXdmf((scratchDir() / "e.xdmf").string(), "run.h5", unnamed), std::invalid_argument);
+  const XdmfIndex unnamed_walls{{}, {"", 3, 6, 12}, {}};
+  CHECK_THROWS_AS(writeXdmf((scratchDir() / "e.xdmf").string(), "run.h5", unnamed_walls), std::invalid_argument);
   CHECK_THROWS_AS(xdmfReferencedDatasets(bad), std::runtime_error);
 }
