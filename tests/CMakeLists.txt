@@ -69,3 +69,13 @@ add_test(NAME rods_cli_bench
 add_test(NAME rods_cli_export
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_export.py $<TARGET_FILE:rods>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/pile.toml ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-export)
+
+# run.xmf in a real ParaView and the deposition movie, on a tiny run (each skips, exit 77, when
+# paraview/python3-paraview/xvfb or ffmpeg are missing).
+add_test(NAME rods_paraview_view
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview_view.py $<TARGET_FILE:rods>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny.toml ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-paraview)
+add_test(NAME rods_movie
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_movie.py $<TARGET_FILE:rods>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny.toml ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-movie)
+set_tests_properties(rods_paraview_view rods_movie PROPERTIES SKIP_RETURN_CODE 77)

@@ -36,3 +36,14 @@ def wait_for(pred, proc, what, timeout=120):
         assert proc.poll() is None, f"the run ended before {what}: {proc.communicate()}"
         assert time.time() - t0 < timeout, f"timed out waiting for {what}"
         time.sleep(0.01)
+
+
+def viewer_run(rods, scene, out):
+    """A short run of the tiny scene for the viewer tests (run.xmf, the movie): 12 cohesive rods on
+    the floor, relaxed for 0.3 s only (so exit status 5, not settled, is expected)."""
+    import subprocess
+    r = subprocess.run([rods, "deposit", scene, "--out", out, "--overwrite", "--quiet",
+                        "--set", "stop.max_relax_time=0.3", "--set", "model.bond_number=100"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode in (0, 5), (r.returncode, r.stdout, r.stderr)
+    return out
