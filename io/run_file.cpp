@@ -7,6 +7,7 @@
 #include <ctime>
 #include <filesystem>
 #include <memory>
+#include <numbers>
 #include <iterator>
 #include <stdexcept>
 
@@ -22,6 +23,15 @@ namespace rods {
 namespace {
 // Drawing data (core/ and the network) needs no double precision: float32 halves its size.
 std::vector<float> asFloats(const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); }
+
+// Orientations in [0, pi) stay below pi as float32: a value just under pi rounds to float(pi),
+// which is above pi; the largest float below pi takes its place.
+std::vector<float> orientationFloats(const std::vector<double>& v) {
+  const float below_pi = std::nextafter(static_cast<float>(std::numbers::pi), 0.0f);
+  std::vector<float> out(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) out[k] = std::min(static_cast<float>(v[k]), below_pi);
+  return out;
+}
 
 const char* kSeries[] = {"time", "inserted", "kinetic_energy", "contacts", "max_overlap", "steps_per_second",
                          "coordination", "kinetic_rotational"};
@@ -55,7 +65,7 @@ RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path
   for (const std::string& name : file_.children("/snapshots")) {
     const std::string g = "/snapshots/" + name;
     XdmfSnapshot snap{g, file_.attributeReal(g, "time"), static_cast<std::size_t>(file_.attributeInt(g, "count"))};
-    if (file_.exists(g + "/core/points")) {  // run files before rods 0.7 have none
+    if (file_.exists(g + "/core/points")) {  // older run files have none
       snap.core_points = file_.length(g + "/core/points") / 2;
       snap.core_cells = file_.length(g + "/core/cells");
     }
@@ -231,7 +241,7 @@ XdmfSnapshot RunFile::writeParticles(const World& w, const std::string& g) {
   file_.setAttribute(g, "count", static_cast<std::int64_t>(n));
   const CoreGeometry core = coreGeometry(w, m0, p.size());
   writeCores(core, g + "/core");
-  file_.write(g + "/core/orientation", asFloats(core.orientation));
+  file_.write(g + "/core/orientation", orientationFloats(core.orientation));
   return {g, w.time, static_cast<std::size_t>(n), core.radius.size(), core.cells.size()};
 }
 

@@ -12,7 +12,7 @@
 //     Node attribute  radius    <- G/core/radius (P, float32): the Tube filter's radius
 //     Cell attributes orientation <- G/core/orientation (n, float32, theta in [0, pi)),
 //                     theta, omega, aspect_ratio, id, velocity (2-column Matrix) <- G/...
-//     A snapshot without core/ (run files before rods 0.7) is a Polyvertex of its n centres with
+//     A snapshot without core/ (older run files) is a Polyvertex of its n centres with
 //     the same G/... attributes as Node data. Snapshots with no particles are left out: the
 //     XDMF 2 reader cannot read an empty grid.
 //   "walls"      one grid without time (shown at every time step): Mixed cells, points and

@@ -5,6 +5,7 @@ display, xvfb are missing. Usage: check_paraview_view.py RODS SCENE SRC_DIR WORK
 import importlib.util
 import json
 import os
+import random
 import shutil
 import subprocess
 import sys
@@ -41,9 +42,11 @@ def pvbatch_command():
 
 
 def pvbatch(args):
-    # xvfb-run -a can lose the race for a display number to a parallel job: then one retry.
-    for _ in range(2):
-        r = subprocess.run(cmd + args, capture_output=True, text=True, timeout=600)
+    # xvfb-run -a starts at display :99 and can lose the race for it to a parallel job ("bad X
+    # server connection"): start the search at a random number, and retry.
+    for _ in range(3):
+        xvfb = ["-n", str(random.randint(100, 30000))] if cmd[0].endswith("xvfb-run") else []
+        r = subprocess.run(cmd[:2] + xvfb + cmd[2:] + args, capture_output=True, text=True, timeout=600)
         if r.returncode == 0 or "bad X server connection" not in r.stdout + r.stderr:
             break
     assert r.returncode == 0, (args, r.returncode, r.stdout[-3000:], r.stderr[-3000:])

@@ -113,7 +113,7 @@ TEST_CASE("XDMF index: rods as lines per snapshot, walls and the contact network
   XdmfIndex index;
   index.snapshots = {{"/snapshots/000000", 0.0, 0, 0, 0},      // nothing inserted yet: left out
                      {"snapshots/000001", 0.25, 10, 20, 40},   // 10 rods
-                     {"/old", 0.5, 12},                        // before rods 0.7: no core/
+                     {"/old", 0.5, 12},                        // an older run file: no core/
                      {"/final", 1.0, 12, 25, 49}};             // 11 rods and a triangle
   index.walls = {"/final/walls", 3, 6, 12};
   index.contacts = {"/final/contacts", 7};

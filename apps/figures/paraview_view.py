@@ -23,6 +23,7 @@ WALL_GREY = [0.55, 0.55, 0.55]
 MAX_LINE_RADIUS = 0.3  # in w: the strongest contact's line is 0.6 rod widths wide
 CAP_RESOLUTION = 24
 MAX_ASPECT = 4.0  # picture width / height at most
+HEADROOM = 0.22  # of the picture's height, above the deposit, for the title and colour bar
 
 
 def parse_args(argv):
@@ -110,8 +111,8 @@ def network(reader, view):
 
 def frame_camera(view, rods, walls, time):
     """Parallel projection from +z on the deposit: the walls' width, the floor to the top rod.
-    Returns the picture's width / height (a flat deposit gets a picture at most 4 times wider
-    than high)."""
+    Returns the picture's width / height (a flat deposit gets a picture at most MAX_ASPECT times
+    wider than high)."""
     rods.UpdatePipeline(time)
     b = list(rods.GetDataInformation().GetBounds())
     if walls is not None:
@@ -121,9 +122,9 @@ def frame_camera(view, rods, walls, time):
             b[3] = wb[3]
     margin = 1.0
     x0, x1, y0, y1 = b[0] - margin, b[1] + margin, b[2] - margin, b[3] + margin
-    aspect = min((x1 - x0) / (y1 - y0), MAX_ASPECT)
-    half_height = max((y1 - y0) / 2, (x1 - x0) / aspect / 2)
-    cx, cy = (x0 + x1) / 2, y0 + half_height  # room to spare goes above the deposit
+    aspect = min((x1 - x0) * (1 - HEADROOM) / (y1 - y0), MAX_ASPECT)
+    half_height = (x1 - x0) / aspect / 2
+    cx, cy = (x0 + x1) / 2, y0 + half_height  # the room to spare, the title's, is above
     view.CameraPosition = [cx, cy, 1000.0]
     view.CameraFocalPoint = [cx, cy, 0.0]
     view.CameraViewUp = [0.0, 1.0, 0.0]
