@@ -23,6 +23,9 @@ endforeach()
 add_executable(test_picture_xdmf test_picture_xdmf.cpp)
 target_link_libraries(test_picture_xdmf PRIVATE rods_io rods_test_main)
 add_test(NAME test_picture_xdmf COMMAND test_picture_xdmf)
+add_executable(test_view_geometry test_view_geometry.cpp)
+target_link_libraries(test_view_geometry PRIVATE rods_io rods_test_main)
+add_test(NAME test_view_geometry COMMAND test_view_geometry)
 foreach(t ${RODS_APP_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE rods_app rods_test_main)
@@ -66,3 +69,13 @@ add_test(NAME rods_cli_bench
 add_test(NAME rods_cli_export
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_export.py $<TARGET_FILE:rods>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/pile.toml ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-export)
+
+# run.xmf in a real ParaView and the deposition movie, on a tiny run (each skips, exit 77, when
+# paraview/python3-paraview/xvfb or ffmpeg are missing).
+add_test(NAME rods_paraview_view
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview_view.py $<TARGET_FILE:rods>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny.toml ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-paraview)
+add_test(NAME rods_movie
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_movie.py $<TARGET_FILE:rods>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny.toml ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-movie)
+set_tests_properties(rods_paraview_view rods_movie PROPERTIES SKIP_RETURN_CODE 77)
