@@ -27,6 +27,7 @@
 #include "hdf5_file.hpp"
 #include "run_file.hpp"
 #include "run_lock.hpp"
+#include "run_status.hpp"
 #include "scene_config.hpp"
 #include "toml_parse.hpp"
 
@@ -350,49 +351,77 @@ void checkSameScene(const std::string& run_file, const SceneConfig& planned, con
 
 }  // namespace
 
-std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods, bool reanalyze) {
+namespace {
+
+// One grid point's run: its folder's state and the commands that carry it on.
+PlannedRun planRun(const Campaign& c, double d, double bo, std::int64_t seed, const std::string& rods,
+                   bool reanalyze) {
   const std::string threads = std::to_string(c.threads_per_run);
+  PlannedRun r;
+  r.name = runName(d, bo, seed);
+  r.dir = (fs::path(c.out) / r.name).string();
+  r.aspect_ratio = d;
+  r.bond_number = bo;
+  r.seed = seed;
+  const std::string run_file = r.dir + "/run.h5";
+  const SceneConfig scene = runScene(c, d, bo, seed);
+  if (fs::exists(run_file)) checkSameScene(run_file, scene, r.name);
+  if (hasGroup(run_file, "/final"))
+    r.state = hasGroup(run_file, "/analysis") ? RunState::Done : RunState::Analyze;
+  else
+    r.state = CheckpointFolder(r.dir).newestFirst().empty() ? RunState::New : RunState::Resume;
+
+  if (r.state == RunState::New) {
+    r.simulate = {rods, "deposit"};
+    for (const std::string& a : gridSets(d, bo, seed)) r.simulate.insert(r.simulate.end(), {"--set", a});
+    for (const std::string& a : c.scene_sets) r.simulate.insert(r.simulate.end(), {"--set", a});
+    // Nothing usable is there (at most a run file killed before its first checkpoint).
+    r.simulate.insert(r.simulate.end(), {"--out", r.dir, "--threads", threads, "--quiet", "--overwrite"});
+  } else if (r.state == RunState::Resume) {
+    // The campaign's output, stop and checkpoint keys apply to the rest of the run too.
+    r.simulate = {rods, "resume", r.dir};
+    for (const std::string& a : c.scene_sets)
+      if (changeableOnResume(a.substr(0, a.find('=')))) r.simulate.insert(r.simulate.end(), {"--set", a});
+    r.simulate.insert(r.simulate.end(), {"--threads", threads, "--quiet"});
+  }
+  std::string average = c.average;
+  if (reanalyze && r.state == RunState::Done) {
+    r.state = RunState::Analyze;
+    if (c.average != "0" && hasGroup(run_file, "/averaged_packing")) average = "stored";
+  }
+  if (r.state != RunState::Done) r.analyze = {rods, "analyze", run_file, "--average", average, "--threads", threads};
+  return r;
+}
+
+}  // namespace
+
+std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods, bool reanalyze) {
   std::vector<PlannedRun> plan;
   for (double d : c.aspect_ratios)
     for (double bo : c.bond_numbers)
-      for (std::int64_t seed : c.seeds) {
-        PlannedRun r;
-        r.name = runName(d, bo, seed);
-        r.dir = (fs::path(c.out) / r.name).string();
-        r.aspect_ratio = d;
-        r.bond_number = bo;
-        r.seed = seed;
-        const std::string run_file = r.dir + "/run.h5";
-        const SceneConfig scene = runScene(c, d, bo, seed);
-        if (fs::exists(run_file)) checkSameScene(run_file, scene, r.name);
-        if (hasGroup(run_file, "/final"))
-          r.state = hasGroup(run_file, "/analysis") ? RunState::Done : RunState::Analyze;
-        else
-          r.state = CheckpointFolder(r.dir).newestFirst().empty() ? RunState::New : RunState::Resume;
-
-        if (r.state == RunState::New) {
-          r.simulate = {rods, "deposit"};
-          for (const std::string& a : gridSets(d, bo, seed)) r.simulate.insert(r.simulate.end(), {"--set", a});
-          for (const std::string& a : c.scene_sets) r.simulate.insert(r.simulate.end(), {"--set", a});
-          // Nothing usable is there (at most a run file killed before its first checkpoint).
-          r.simulate.insert(r.simulate.end(), {"--out", r.dir, "--threads", threads, "--quiet", "--overwrite"});
-        } else if (r.state == RunState::Resume) {
-          // The campaign's output, stop and checkpoint keys apply to the rest of the run too.
-          r.simulate = {rods, "resume", r.dir};
-          for (const std::string& a : c.scene_sets)
-            if (changeableOnResume(a.substr(0, a.find('=')))) r.simulate.insert(r.simulate.end(), {"--set", a});
-          r.simulate.insert(r.simulate.end(), {"--threads", threads, "--quiet"});
-        }
-        std::string average = c.average;
-        if (reanalyze && r.state == RunState::Done) {
-          r.state = RunState::Analyze;
-          if (c.average != "0" && hasGroup(run_file, "/averaged_packing")) average = "stored";
-        }
-        if (r.state != RunState::Done)
-          r.analyze = {rods, "analyze", run_file, "--average", average, "--threads", threads};
-        plan.push_back(std::move(r));
-      }
+      for (std::int64_t seed : c.seeds) plan.push_back(planRun(c, d, bo, seed, rods, reanalyze));
   return plan;
+}
+
+std::vector<std::string> runNames(const Campaign& c) {
+  std::vector<std::string> names;
+  for (double d : c.aspect_ratios)
+    for (double bo : c.bond_numbers)
+      for (std::int64_t seed : c.seeds) names.push_back(runName(d, bo, seed));
+  return names;
+}
+
+PlannedRun planOneRun(const Campaign& c, const std::string& name, const std::string& rods) {
+  for (double d : c.aspect_ratios)
+    for (double bo : c.bond_numbers)
+      for (std::int64_t seed : c.seeds)
+        if (runName(d, bo, seed) == name) return planRun(c, d, bo, seed, rods, false);
+  const std::vector<std::string> names = runNames(c);
+  std::string list;
+  for (std::size_t i = 0; i < names.size() && i < 6; ++i) list += (i ? ", " : "") + names[i];
+  if (names.size() > 6) list += ", ... (" + std::to_string(names.size()) + " in all)";
+  throw ConfigError("--run " + name + ": campaign " + c.name + " (" + c.source + ") has no such run; its runs are " +
+                    list);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -451,12 +480,13 @@ class SignalScope {
   struct sigaction old_chld_ {};
 };
 
-// Starts argv[0] with stdout and stderr appended to `log`, stdin from /dev/null, in its own
-// process group (a terminal's Ctrl-C reaches only the campaign, which forwards it once: a second
-// signal would kill a run instead of letting it checkpoint) and with SIGTERM should the campaign
-// die. Returns the pid, or -1 with the reason in `error`.
+// Starts argv[0] with stdout and stderr appended to `log`, stdin from /dev/null, and with SIGTERM
+// should the campaign die. With `own_group` the child gets its own process group (a terminal's
+// Ctrl-C reaches only the campaign, which forwards it once: a second signal would kill a run
+// instead of letting it checkpoint); without, it shares the campaign's, for a signal to the group
+// (a Slurm task's) to reach both once. Returns the pid, or -1 with the reason in `error`.
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log, const sigset_t& child_mask,
-            std::string& error) {
+            std::string& error, bool own_group = true) {
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) {
     error = "cannot open " + log;
@@ -475,7 +505,7 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& log, const 
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {  // only async-signal-safe calls from here to exec
-    setpgid(0, 0);
+    if (own_group) setpgid(0, 0);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(143);  // the campaign died before prctl
     const int in = ::open("/dev/null", O_RDONLY);
@@ -506,6 +536,17 @@ struct Exit {
 Exit exitOf(int status) {
   if (WIFSIGNALED(status)) return {128 + WTERMSIG(status), WTERMSIG(status)};
   return {WEXITSTATUS(status), 0};
+}
+
+const char* stepName(const PlannedRun& r, bool analysing) {
+  return analysing ? "analyze" : r.state == RunState::Resume ? "resume" : "deposit";
+}
+
+// The run's status.toml state once a step ended so. A run that ran to its stop without settling
+// is finished (analysed, and marked in the summary).
+const char* stateAfter(const Exit& e, bool analysing) {
+  if (e.code == 0 || (!analysing && e.code == kExitNotSettled)) return analysing ? "done" : "simulated";
+  return e.interrupted() ? "stopped" : "failed";
 }
 
 }  // namespace
@@ -602,9 +643,14 @@ void writeMarkdown(const std::string& path, const Campaign& c, const std::vector
   for (const RunResult& r : rows)
     if (std::isfinite(r.wall)) run_wall += r.wall;
   o << "# Campaign " << c.name << "\n\n"
-    << rows.size() << " of " << planned << " runs analysed (" << c.source << "). Wall time of this "
-    << "campaign command: " << clockTime(campaign_wall) << "; the runs' own wall times add up to "
-    << clockTime(run_wall) << " (" << c.parallel_runs << " at once, " << c.threads_per_run << " thread(s) each).\n\n"
+    << rows.size() << " of " << planned << " runs analysed (" << c.source << "). ";
+  if (std::isfinite(campaign_wall))
+    o << "Wall time of this campaign command: " << clockTime(campaign_wall) << "; the runs' own wall times add up to "
+      << clockTime(run_wall) << " (" << c.parallel_runs << " at once, " << c.threads_per_run << " thread(s) each).\n\n";
+  else  // a Slurm job array: the tasks ran when the scheduler chose
+    o << "Run as a Slurm job array; the runs' own wall times add up to " << clockTime(run_wall) << " ("
+      << c.threads_per_run << " thread(s) each).\n\n";
+  o
     << "Mean ± sample standard deviation over the seeds. sigma_m and h_s come from the Janssen fit of "
        "each run's `/analysis` (h_s in units of the box width W) and are averaged over the fits that "
        "converged; sigma_m is the RVE pressure's (trace / 2). The load columns fit the vertical load "
@@ -714,6 +760,37 @@ int makeFigures(const Campaign& c, const std::vector<std::string>& run_files, co
 #endif
 }
 
+// summary.csv, summary.md and the figures of every analysed run (this time's and earlier ones');
+// `campaign_wall` is NAN where the runs were not this process's children (a Slurm array). Returns
+// the runs summarised; an unreadable analysis is added to `failed`, make_all.py's exit code put
+// in `figures`.
+std::size_t writeSummary(const Campaign& c, const std::vector<PlannedRun>& plan, double campaign_wall,
+                         const SignalScope& signals, int& stop_signal, std::vector<std::string>& failed,
+                         int& figures) {
+  std::vector<RunResult> rows;
+  std::vector<std::string> run_files;
+  for (const PlannedRun& r : plan) {
+    if (!hasGroup(r.dir + "/run.h5", "/analysis")) continue;
+    try {
+      rows.push_back(readResult(r));
+      run_files.push_back(r.dir + "/run.h5");
+    } catch (const std::exception& e) {
+      failed.push_back(r.name + ": cannot read /analysis: " + e.what());
+      std::printf("failed: %s: cannot read /analysis: %s\n", r.name.c_str(), e.what());
+    }
+  }
+  const std::string csv = (fs::path(c.out) / "summary.csv").string(), md = (fs::path(c.out) / "summary.md").string();
+  writeCsv(csv, rows);
+  writeMarkdown(md, c, rows, plan.size(), campaign_wall);
+  std::printf("campaign %s: %zu of %zu runs finished and analysed%s; wrote %s, %s\n", c.name.c_str(), rows.size(),
+              plan.size(), std::isfinite(campaign_wall) ? (" in " + clockTime(campaign_wall)).c_str() : "",
+              csv.c_str(), md.c_str());
+  std::fflush(stdout);
+  figures = 0;
+  if (!run_files.empty()) figures = makeFigures(c, run_files, signals, stop_signal);
+  return rows.size();
+}
+
 }  // namespace
 
 int runCampaign(const std::string& campaign_toml, const std::string& rods, const CampaignOptions& o) {
@@ -754,9 +831,8 @@ int runCampaign(const std::string& campaign_toml, const std::string& rods, const
       return;
     }
     running.push_back({pid, i, analysing, Clock::now()});
-    if (!o.quiet)
-      std::printf("start  %-24s %s\n", r.name.c_str(),
-                  analysing ? "analyze" : r.state == RunState::Resume ? "resume" : "deposit");
+    writeRunStatus(r.dir, currentRunStatus("running", stepName(r, analysing)));
+    if (!o.quiet) std::printf("start  %-24s %s\n", r.name.c_str(), stepName(r, analysing));
     std::fflush(stdout);
   };
 
@@ -783,7 +859,8 @@ int runCampaign(const std::string& campaign_toml, const std::string& rods, const
       running.erase(running.begin() + k);
       const PlannedRun& r = plan[done.run];
       const Exit e = exitOf(status);
-      const char* what = done.analysing ? "analyze" : r.state == RunState::Resume ? "resume" : "deposit";
+      const char* what = stepName(r, done.analysing);
+      writeRunStatus(r.dir, currentRunStatus(stateAfter(e, done.analysing), what, e.code));
       // A run that ran to its stop without settling is finished: analysed, marked in the summary.
       const bool unsettled = !done.analysing && e.code == kExitNotSettled;
       if (unsettled) not_settled.push_back(r.name);
@@ -820,30 +897,93 @@ int runCampaign(const std::string& campaign_toml, const std::string& rods, const
   }
   if (stop_signal) return 128 + stop_signal;
 
-  // Summary of every analysed run (this time's and earlier ones').
-  std::vector<RunResult> rows;
-  std::vector<std::string> run_files;
-  for (const PlannedRun& r : plan) {
-    if (!hasGroup(r.dir + "/run.h5", "/analysis")) continue;
-    try {
-      rows.push_back(readResult(r));
-      run_files.push_back(r.dir + "/run.h5");
-    } catch (const std::exception& e) {
-      failed.push_back(r.name + ": cannot read /analysis: " + e.what());
-      std::printf("failed: %s: cannot read /analysis: %s\n", r.name.c_str(), e.what());
-    }
-  }
-  const std::string csv = (fs::path(c.out) / "summary.csv").string(), md = (fs::path(c.out) / "summary.md").string();
-  writeCsv(csv, rows);
-  writeMarkdown(md, c, rows, plan.size(), since(t0));
-  std::printf("campaign %s: %zu of %zu runs finished and analysed in %s; wrote %s, %s\n", c.name.c_str(),
-              rows.size(), plan.size(), clockTime(since(t0)).c_str(), csv.c_str(), md.c_str());
-  std::fflush(stdout);
-
   int figures = 0;
-  if (!run_files.empty()) figures = makeFigures(c, run_files, signals, stop_signal);
+  const std::size_t rows = writeSummary(c, plan, since(t0), signals, stop_signal, failed, figures);
   if (stop_signal) return 128 + stop_signal;
-  return failed.empty() && interrupted.empty() && rows.size() == plan.size() && figures == 0 ? 0 : 1;
+  return failed.empty() && interrupted.empty() && rows == plan.size() && figures == 0 ? 0 : 1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// One run in the foreground (a Slurm task), and the summary alone (the job after the array)
+// ---------------------------------------------------------------------------------------------
+int runCampaignRun(const std::string& campaign_toml, const std::string& run_name, const std::string& rods) {
+  const Campaign c = loadCampaign(campaign_toml);
+  // Only this run's folder is read: the other tasks' live run files are not to be touched.
+  PlannedRun r = planOneRun(c, run_name, rods);
+  fs::create_directories(r.dir);
+  const SignalScope signals;
+  int stop_signal = 0;
+  // Two steps at most: deposit or resume, then analyze.
+  for (bool analysing = r.simulate.empty(); r.state != RunState::Done; analysing = true) {
+    const char* what = stepName(r, analysing);
+    std::string error;
+    // The run shares this process group: a signal to the group (the batch script's TERM, Slurm's
+    // own) reaches it once, so it is not forwarded (a second one would kill it mid-checkpoint).
+    const pid_t pid = spawn(analysing ? r.analyze : r.simulate, r.dir + "/log.txt", signals.oldMask(), error,
+                            /*own_group=*/false);
+    if (pid < 0) {
+      std::printf("FAILED %s: %s\n", r.name.c_str(), error.c_str());
+      writeRunStatus(r.dir, currentRunStatus("failed", what, 127));
+      return 1;
+    }
+    writeRunStatus(r.dir, currentRunStatus("running", what));
+    std::printf("start  %s %s\n", r.name.c_str(), what);
+    std::fflush(stdout);
+    const Clock::time_point t0 = Clock::now();
+    int status = 0;
+    while (waitpid(pid, &status, WNOHANG) == 0)
+      if (const int sig = signals.wait(1.0); sig && !stop_signal) {
+        stop_signal = sig;
+        std::printf("signal %d: %s stops at its next checkpoint\n", sig, r.name.c_str());
+        std::fflush(stdout);
+      }
+    const Exit e = exitOf(status);
+    const char* state = stateAfter(e, analysing);
+    writeRunStatus(r.dir, currentRunStatus(state, what, e.code));
+    std::printf("%-9s %s %s exit %d, %s\n", state, r.name.c_str(), what, e.code, clockTime(since(t0)).c_str());
+    if (!analysing && e.code == kExitNotSettled)
+      std::printf("warning: %s did not settle (see %s/log.txt); analysed anyway and marked in the summary\n",
+                  r.name.c_str(), r.dir.c_str());
+    std::fflush(stdout);
+    if (std::string(state) == "failed") {
+      std::printf("log: %s/log.txt\n", r.dir.c_str());
+      return e.code == 0 ? 1 : e.code;
+    }
+    if (std::string(state) == "stopped") return e.code;
+    if (analysing) break;
+    if (stop_signal) return 128 + stop_signal;  // simulated; the analysis waits for the next start
+  }
+  if (r.state == RunState::Done) {
+    writeRunStatus(r.dir, currentRunStatus("done", "analyze"));
+    std::printf("%s: finished and analysed already\n", r.name.c_str());
+  }
+  return 0;
+}
+
+int summarizeCampaign(const std::string& campaign_toml, const std::string& rods) {
+  const Campaign c = loadCampaign(campaign_toml);
+  fs::create_directories(c.out);
+  const RunLock lock(c.out, "campaign --summary");
+  const std::vector<PlannedRun> plan = planCampaign(c, rods);
+  const SignalScope signals;
+  std::vector<std::string> failed;
+  int stop_signal = 0, figures = 0;
+  const std::size_t rows = writeSummary(c, plan, NAN, signals, stop_signal, failed, figures);
+  std::size_t unfinished = 0;
+  for (const PlannedRun& r : plan) {
+    if (r.state == RunState::Done) continue;
+    ++unfinished;
+    const std::optional<RunStatus> st = readRunStatus(r.dir);
+    std::string last = st ? st->state + " after " + st->step + " (exit " + std::to_string(st->exit_code) + ")" : "never started";
+    std::printf("not finished: %s: %s, %s; see %s/log.txt\n", r.name.c_str(),
+                r.state == RunState::Resume ? "has checkpoints" : r.state == RunState::Analyze ? "not analysed" : "no checkpoint",
+                last.c_str(), r.dir.c_str());
+  }
+  if (unfinished)
+    std::printf("%zu run(s) did not finish; resubmit them with: rods campaign %s --scheduler slurm --submit\n",
+                unfinished, campaign_toml.c_str());
+  if (stop_signal) return 128 + stop_signal;
+  return failed.empty() && unfinished == 0 && rows == plan.size() && figures == 0 ? 0 : 1;
 }
 
 }  // namespace rods

@@ -54,6 +54,11 @@ struct PlannedRun {
 // from their stored averaged packing (`--average stored`) where they have one, else as new.
 std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods_executable, bool reanalyze = false);
 
+// The runs' names in plan order, and the plan of one run by name (a ConfigError listing the
+// campaign's runs when it has none of that name); only that run's folder is read.
+std::vector<std::string> runNames(const Campaign& c);
+PlannedRun planOneRun(const Campaign& c, const std::string& name, const std::string& rods_executable);
+
 struct CampaignOptions {
   bool quiet = false;    // no per-run progress lines (the final report is still printed)
   bool dry_run = false;  // print the plan only
@@ -65,5 +70,16 @@ struct CampaignOptions {
 // still ran), 128 + signal when interrupted (the children are checkpointed). Throws ConfigError
 // for a bad campaign file.
 int runCampaign(const std::string& campaign_toml, const std::string& rods_executable, const CampaignOptions& o);
+
+// `rods campaign FILE --run NAME`, what a Slurm task runs: that run's deposit or resume, then its
+// analysis, in the foreground, recording each step in the run's status.toml. Its children share
+// its process group and get no forwarded signal (a signal to the group reaches each once).
+// Returns 0 when the run is finished and analysed, 128 + signal when stopped with a checkpoint,
+// else the failed step's exit code.
+int runCampaignRun(const std::string& campaign_toml, const std::string& run_name, const std::string& rods_executable);
+
+// `rods campaign FILE --summary`, the job after a Slurm array: summary.csv, summary.md and the
+// figures of the analysed runs, and a line for each run that did not finish (then exit 1).
+int summarizeCampaign(const std::string& campaign_toml, const std::string& rods_executable);
 
 }  // namespace rods

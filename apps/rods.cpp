@@ -14,6 +14,7 @@
 
 #include "analyze_run.hpp"
 #include "campaign.hpp"
+#include "campaign_status.hpp"
 #include "checkpoint.hpp"
 #include "deposition_run.hpp"
 #include "durable_file.hpp"
@@ -21,6 +22,7 @@
 #include "run_file.hpp"
 #include "scaling_bench.hpp"
 #include "scene_config.hpp"
+#include "slurm_launcher.hpp"
 #include "stop_signals.hpp"
 
 namespace {
@@ -304,6 +306,33 @@ int main(int argc, char** argv) {
   bool campaign_reanalyze = false;
   cam->add_flag("--reanalyze", campaign_reanalyze,
                 "analyse finished runs again (from their stored averaged packing where they have one)");
+  std::string campaign_scheduler = "local";
+  cam->add_option("--scheduler", campaign_scheduler,
+                  "local: the runs as child processes here; slurm: a Slurm job array script per campaign "
+                  "(OUT/slurm/), one task per run, checkpointing before its time limit and requeued")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  bool campaign_submit = false;
+  cam->add_flag("--submit", campaign_submit, "with --scheduler slurm: submit the scripts (sbatch) and print the job ids");
+  rods::SlurmOptions slurm_opt;
+  cam->add_option("--sbatch-option", slurm_opt.sbatch_options,
+                  "with --scheduler slurm: an extra sbatch option for the jobs, written as "
+                  "--sbatch-option=--time=12:00:00 (repeatable)");
+  cam->add_option("--signal-before", slurm_opt.signal_seconds,
+                  "with --scheduler slurm: seconds before a task's time limit at which it checkpoints and requeues")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 65535));
+  bool campaign_status = false, campaign_summary = false;
+  std::string campaign_run;
+  auto* status_flag = cam->add_flag("--status", campaign_status,
+                                    "print what each run is doing: done, running, waiting, stopped, failed, not started");
+  auto* run_opt = cam->add_option("--run", campaign_run,
+                                  "run one run of the campaign in the foreground (deposit or resume, then analyze), "
+                                  "as a Slurm task does");
+  auto* summary_flag = cam->add_flag("--summary", campaign_summary,
+                                     "only the summary and figures of the runs analysed so far (the Slurm job after the array)");
+  status_flag->excludes(run_opt)->excludes(summary_flag);
+  run_opt->excludes(summary_flag);
 
   rods::ScalingBenchOptions bench_opt;
   std::string bench_json;
@@ -344,9 +373,22 @@ int main(int argc, char** argv) {
     }
     if (*res) return resume(resume_path, resume_sets, resume_threads, resume_quiet);
     if (*ana) return analyze(analyze_paths, analyze_average, analyze_threads);
-    if (*cam)
-      return rods::runCampaign(campaign_path, std::filesystem::canonical("/proc/self/exe").string(),
-                               {campaign_quiet, campaign_dry, campaign_reanalyze});
+    if (*cam) {
+      const std::string self = std::filesystem::canonical("/proc/self/exe").string();
+      if (campaign_scheduler != "slurm")
+        for (const char* o : {"--submit", "--sbatch-option", "--signal-before"})
+          if (cam->count(o)) throw rods::ConfigError(std::string(o) + ": only with --scheduler slurm");
+      if (campaign_status) return rods::printCampaignStatus(campaign_path);
+      if (cam->count("--run")) return rods::runCampaignRun(campaign_path, campaign_run, self);
+      if (campaign_summary) return rods::summarizeCampaign(campaign_path, self);
+      if (campaign_scheduler == "slurm") {
+        if (campaign_dry || campaign_reanalyze)
+          throw rods::ConfigError("--scheduler slurm: --dry-run and --reanalyze are for the local campaign (without "
+                                  "--submit the scripts are only written, for you to read and submit)");
+        return rods::launchOnSlurm(campaign_path, self, slurm_opt, campaign_submit);
+      }
+      return rods::runCampaign(campaign_path, self, {campaign_quiet, campaign_dry, campaign_reanalyze});
+    }
     if (*inf) return info(info_path);
     if (*ben) {
       bench_opt.progress = !bench_quiet;

@@ -8,6 +8,7 @@ set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase 
     test_static_contacts test_dynamics test_contact_laws test_energy test_feeder)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
 set(RODS_APP_TESTS test_scene_config test_deposition test_checkpoint test_stability test_analyze_run test_campaign
+    test_slurm_launcher test_campaign_status
     test_averaged_packing test_durable_writes)
 foreach(t ${RODS_TESTS})
   add_executable(${t} ${t}.cpp)
@@ -66,3 +67,10 @@ add_test(NAME rods_cli_bench
 add_test(NAME rods_cli_export
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_export.py $<TARGET_FILE:rods>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/pile.toml ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-export)
+
+# rods campaign on a real one-node Slurm cluster started by the test (root; Debian's slurmctld,
+# slurmd, slurm-client and munge): a task requeued mid-run ends as the local campaign's run.
+add_test(NAME rods_cli_slurm
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_slurm.py $<TARGET_FILE:rods>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/campaign_tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-slurm)
+set_tests_properties(rods_cli_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200)
