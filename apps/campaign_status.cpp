@@ -19,46 +19,46 @@ namespace rods {
 
 namespace fs = std::filesystem;
 
-const char* toString(RunProgress p) {
+const char* toString(RunVerdict p) {
   switch (p) {
-    case RunProgress::Done: return "done";
-    case RunProgress::Running: return "running";
-    case RunProgress::Waiting: return "waiting";
-    case RunProgress::Stopped: return "stopped";
-    case RunProgress::Failed: return "failed";
+    case RunVerdict::Done: return "done";
+    case RunVerdict::Running: return "running";
+    case RunVerdict::Waiting: return "waiting";
+    case RunVerdict::Stopped: return "stopped";
+    case RunVerdict::Failed: return "failed";
     default: return "not started";
   }
 }
 
 RunJudgement judgeRun(const RunEvidence& e) {
   const std::string job = e.job.empty() ? "" : "Slurm job " + e.job;
-  if (e.disk == RunState::Done) return {RunProgress::Done, "finished and analysed"};
+  if (e.disk == RunState::Done) return {RunVerdict::Done, "finished and analysed"};
   const std::string& q = e.queue_state;
   if (q == "RUNNING" || q == "COMPLETING")
-    return {RunProgress::Running, job + " " + q + (e.status ? " (" + e.status->step + " on " + e.status->host + ")" : "")};
+    return {RunVerdict::Running, job + " " + q + (e.status ? " (" + e.status->step + " on " + e.status->host + ")" : "")};
   if (q == "PENDING" || q == "REQUEUED" || q == "REQUEUE_HOLD" || q == "REQUEUE_FED" || q == "CONFIGURING" ||
       q == "SUSPENDED" || q == "RESIZING")
-    return {RunProgress::Waiting, job + " " + q + (e.queue_reason.empty() ? "" : " (" + e.queue_reason + ")")};
+    return {RunVerdict::Waiting, job + " " + q + (e.queue_reason.empty() ? "" : " (" + e.queue_reason + ")")};
   const std::string acct = e.accounting_state.empty() ? "" : " (sacct: " + e.accounting_state + ")";
   if (e.status) {
     const RunStatus& s = *e.status;
     const std::string step = s.step + " exit " + std::to_string(s.exit_code);
     if (s.state == "running") {
       if (e.process_alive == false)
-        return {RunProgress::Failed, "its campaign process " + std::to_string(s.pid) + " on " + s.host +
+        return {RunVerdict::Failed, "its campaign process " + std::to_string(s.pid) + " on " + s.host +
                                          " ended during " + s.step + " without a word (killed?)"};
       if (!s.slurm_job.empty() && e.queue_known)
-        return {RunProgress::Failed, job + " left the queue during " + s.step + acct + " (killed, out of memory?)"};
-      return {RunProgress::Running, s.step + " on " + s.host + (job.empty() ? "" : ", " + job) + " since " + s.updated};
+        return {RunVerdict::Failed, job + " left the queue during " + s.step + acct + " (killed, out of memory?)"};
+      return {RunVerdict::Running, s.step + " on " + s.host + (job.empty() ? "" : ", " + job) + " since " + s.updated};
     }
-    if (s.state == "failed") return {RunProgress::Failed, step + acct + "; see the run's log.txt"};
+    if (s.state == "failed") return {RunVerdict::Failed, step + acct + "; see the run's log.txt"};
     if (s.state == "stopped")
-      return {RunProgress::Stopped, "checkpointed (" + step + ", " + s.updated + ")" + acct + "; carries on when resubmitted"};
-    if (s.state == "simulated") return {RunProgress::Stopped, "simulated, not analysed yet" + acct};
+      return {RunVerdict::Stopped, "checkpointed (" + step + ", " + s.updated + ")" + acct + "; carries on when resubmitted"};
+    if (s.state == "simulated") return {RunVerdict::Stopped, "simulated, not analysed yet" + acct};
   }
-  if (e.disk == RunState::Resume) return {RunProgress::Stopped, "has checkpoints; carries on when resubmitted" + acct};
-  if (e.disk == RunState::Analyze) return {RunProgress::Stopped, "simulated, not analysed yet" + acct};
-  return {RunProgress::NotStarted, acct.empty() ? "" : acct.substr(1)};
+  if (e.disk == RunState::Resume) return {RunVerdict::Stopped, "has checkpoints; carries on when resubmitted" + acct};
+  if (e.disk == RunState::Analyze) return {RunVerdict::Stopped, "simulated, not analysed yet" + acct};
+  return {RunVerdict::NotStarted, acct.empty() ? "" : acct.substr(1)};
 }
 
 namespace {

@@ -11,8 +11,8 @@
 
 namespace rods {
 
-enum class RunProgress { Done, Running, Waiting, Stopped, Failed, NotStarted };
-const char* toString(RunProgress p);
+enum class RunVerdict { Done, Running, Waiting, Stopped, Failed, NotStarted };
+const char* toString(RunVerdict p);
 
 // What is known of one run.
 struct RunEvidence {
@@ -27,7 +27,7 @@ struct RunEvidence {
 };
 
 struct RunJudgement {
-  RunProgress progress;
+  RunVerdict progress;
   std::string detail;
 };
 

@@ -20,7 +20,10 @@ std::string shellQuote(const std::string& w) {
                         std::string::npos)
     return w;
   std::string q = "'";
-  for (char ch : w) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  for (char ch : w) {
+    if (ch == '\'') q += "'\\''";
+    else q += ch;
+  }
   return q + "'";
 }
 
@@ -29,7 +32,9 @@ std::string arrayRange(const std::vector<std::size_t>& v) {
   for (std::size_t i = 0; i < v.size();) {
     std::size_t j = i;
     while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
-    s += (s.empty() ? "" : ",") + std::to_string(v[i]) + (j > i ? "-" + std::to_string(v[j]) : "");
+    if (!s.empty()) s += ',';
+    s += std::to_string(v[i]);
+    if (j > i) s.append(1, '-').append(std::to_string(v[j]));
     i = j + 1;
   }
   return s;
@@ -41,7 +46,10 @@ namespace {
 // with % doubled (a literal % in Slurm's file name patterns).
 std::string sbatchPath(const std::string& path, const std::string& pattern) {
   std::string p;
-  for (char ch : path) p += ch == '%' ? std::string("%%") : std::string(1, ch);
+  for (char ch : path) {
+    p += ch;
+    if (ch == '%') p += '%';  // doubled
+  }
   return "\"" + p + "/" + pattern + "\"";
 }
 

@@ -1,8 +1,9 @@
 """`rods campaign --scheduler slurm` on a real one-node Slurm cluster started here (Debian's
 slurmctld, slurmd, slurm-client and munge, as root, all state under WORKDIR, stopped by pid at
 the end). The 2-run tiny campaign is submitted from a folder whose name has a space; task 0 is
-requeued mid-run with `scontrol requeue`; both tasks finish, the summary job follows them, and
-both final state hashes equal those of the same campaign run locally.
+requeued mid-run with `scontrol requeue`; the tasks run under a one-minute time limit, which
+task 0 outlasts: it checkpoints on the time limit signal and requeues itself; both finish, the summary
+job follows them, and both final state hashes equal those of the same campaign run locally.
 Usage: check_slurm.py RODS CAMPAIGN_TOML WORKDIR. Exit 77 (ctest: skipped) without Slurm or root."""
 import os
 import shutil
@@ -73,10 +74,18 @@ def stop_cluster():
                 p.wait()
 
 
+# The tiny campaign with a checkpoint every 40000 steps, so that a run is requeued mid-run.
+with open(campaign_src) as f:
+    text = f.read()
+text += '"checkpoint.every_steps" = 40000\n'
+tiny = os.path.join(work, "campaign tiny.toml")
+with open(tiny, "w") as f:
+    f.write(text)
+
 # 1. The reference: the same campaign run locally.
 local = os.path.join(work, "local")
 os.makedirs(local)
-p = subprocess.run([rods, "campaign", campaign_src, "--quiet"], cwd=local, capture_output=True, text=True)
+p = subprocess.run([rods, "campaign", tiny, "--quiet"], cwd=local, capture_output=True, text=True)
 assert p.returncode == 0, (p.returncode, p.stdout, p.stderr)
 runs = ["d3_bo0_seed1", "d3_bo1e3_seed1"]
 reference = {r: final_hash(os.path.join(local, "campaign-tiny", r)) for r in runs}
@@ -120,8 +129,10 @@ NodeName={host} NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 """.format(host=host, ctld_port=free_port(), d_port=free_port(), sock=sock, work=work))
 env = dict(os.environ, SLURM_CONF=conf)
-# Every checkpoint write stalls, so that the runs are alive when the test requeues one.
-env["RODS_CHECKPOINT_STALL_SECONDS"] = "0.5"
+# Every checkpoint write stalls, so that run 0 is alive when the test requeues it and then
+# outlasts its time limit's signal (Slurm checks every 30 s: 10 to 40 s after a start; its
+# 15 checkpoints of 4 s leave at least 50 s after the first).
+env["RODS_CHECKPOINT_STALL_SECONDS"] = "4"
 
 
 def start(name, args):
@@ -144,8 +155,9 @@ try:
     side = os.path.join(work, "slurm side")
     os.makedirs(side)
     campaign = os.path.join(side, "campaign tiny.toml")
-    shutil.copy(campaign_src, campaign)
-    p = subprocess.run([rods, "campaign", campaign, "--scheduler", "slurm", "--submit", "--sbatch-option=--time=30"],
+    shutil.copy(tiny, campaign)
+    p = subprocess.run([rods, "campaign", campaign, "--scheduler", "slurm", "--submit", "--sbatch-option=--time=1",
+                        "--signal-before", "50"],
                        cwd=side, capture_output=True, text=True, env=env)
     assert p.returncode == 0, (p.returncode, p.stdout, p.stderr)
     assert "submitted: array job" in p.stdout, p.stdout
@@ -192,13 +204,18 @@ try:
     with open(os.path.join(camp, "slurm", "task_0.out")) as f:
         task0 = f.read()
     assert "REQUEUE" in task0, task0
+    # The time limit signal came and task 0 requeued itself after its checkpoint.
+    with open(os.path.join(camp, "slurm", "task_1.out")) as f:
+        task1 = f.read()
+    assert "stopped with a checkpoint before the time limit: requeueing task %s_0" % array in task0, task0
+    assert "TIME LIMIT" not in task0 + task1, "a task was killed at its time limit"
     with open(os.path.join(camp, "summary.csv")) as f:
         assert len(f.read().splitlines()) == 3, "summary.csv: a header and 2 runs"
     assert os.path.exists(os.path.join(camp, "slurm", "summary_%s.out" % summary))
     st = subprocess.run([rods, "campaign", campaign, "--status"], cwd=side, capture_output=True, text=True, env=env)
     assert "2 done, 0 running" in st.stdout, st.stdout
-    print("4. both tasks finished (task 0 resumed after its requeue), final state hashes equal the local "
-          "campaign's:", {r: reference[r][0] for r in runs})
+    print("4. both tasks finished (task 0 resumed after its requeue and after checkpointing on its "
+          "time limit), final state hashes equal the local campaign's:", {r: reference[r][0] for r in runs})
 finally:
     stop_cluster()
 print("slurm campaign: OK")

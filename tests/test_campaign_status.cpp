@@ -57,9 +57,9 @@ TEST_CASE("status.toml is written and read back", "[status]") {
 
 TEST_CASE("a run's progress follows its folder, its status and the Slurm queue", "[status]") {
   RunEvidence e;
-  CHECK(judgeRun(e).progress == RunProgress::NotStarted);
+  CHECK(judgeRun(e).progress == RunVerdict::NotStarted);
   e.disk = RunState::Resume;
-  CHECK(judgeRun(e).progress == RunProgress::Stopped);
+  CHECK(judgeRun(e).progress == RunVerdict::Stopped);
   e.disk = RunState::Analyze;
   CHECK_THAT(judgeRun(e).detail, Contains("not analysed"));
 
@@ -70,36 +70,36 @@ TEST_CASE("a run's progress follows its folder, its status and the Slurm queue",
   e.queue_known = true;
   e.queue_state = "PENDING";
   e.queue_reason = "BeginTime";
-  CHECK(judgeRun(e).progress == RunProgress::Waiting);
+  CHECK(judgeRun(e).progress == RunVerdict::Waiting);
   CHECK_THAT(judgeRun(e).detail, Contains("12_1") && Contains("BeginTime"));
   e.queue_state = "RUNNING";
   e.status = status("running", "resume", 0, "12_1");
-  CHECK(judgeRun(e).progress == RunProgress::Running);
+  CHECK(judgeRun(e).progress == RunVerdict::Running);
   CHECK_THAT(judgeRun(e).detail, Contains("resume on node7"));
 
   // A status that says running while the task has left the queue, or the process is gone: failed.
   e.queue_state.clear();
-  CHECK(judgeRun(e).progress == RunProgress::Failed);
+  CHECK(judgeRun(e).progress == RunVerdict::Failed);
   e.accounting_state = "OUT_OF_MEMORY";
   CHECK_THAT(judgeRun(e).detail, Contains("left the queue") && Contains("OUT_OF_MEMORY"));
   e = RunEvidence();
   e.status = status("running", "deposit");
-  CHECK(judgeRun(e).progress == RunProgress::Running);  // a local run on another host: taken at its word
+  CHECK(judgeRun(e).progress == RunVerdict::Running);  // a local run on another host: taken at its word
   e.process_alive = false;
-  CHECK(judgeRun(e).progress == RunProgress::Failed);
+  CHECK(judgeRun(e).progress == RunVerdict::Failed);
   CHECK_THAT(judgeRun(e).detail, Contains("4242") && Contains("node7"));
   e.process_alive = true;
-  CHECK(judgeRun(e).progress == RunProgress::Running);
+  CHECK(judgeRun(e).progress == RunVerdict::Running);
 
   // How the last step ended.
   e = RunEvidence();
   e.disk = RunState::Resume;
   e.status = status("stopped", "resume", 143);
-  CHECK(judgeRun(e).progress == RunProgress::Stopped);
+  CHECK(judgeRun(e).progress == RunVerdict::Stopped);
   CHECK_THAT(judgeRun(e).detail, Contains("checkpointed") && Contains("exit 143"));
   e.status = status("failed", "deposit", 2);
-  CHECK(judgeRun(e).progress == RunProgress::Failed);
+  CHECK(judgeRun(e).progress == RunVerdict::Failed);
   CHECK_THAT(judgeRun(e).detail, Contains("deposit exit 2"));
   e.disk = RunState::Done;  // finished since (resubmitted): done
-  CHECK(judgeRun(e).progress == RunProgress::Done);
+  CHECK(judgeRun(e).progress == RunVerdict::Done);
 }

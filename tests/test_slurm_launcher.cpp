@@ -241,7 +241,7 @@ TEST_CASE("the array script checkpoints and requeues on the time limit signal, a
   SECTION("USR1 before the time limit: one TERM to rods, then scontrol requeue of the task") {
     const pid_t bash = startTask();
     const std::string started = read(log);
-    CHECK_THAT(started, Contains("campaign " + (dir / "grid.toml").string() + " --run d2_bo0_seed2"));  // index 3
+    CHECK_THAT(started, Contains("campaign " + (dir / "grid.toml").string() + " --run d2_bo1e4_seed2"));  // index 3
     kill(bash, SIGUSR1);
     CHECK(exitOf(bash) == 143);
     CHECK(countOf(read(log), "TERM") == 1);
