@@ -173,11 +173,15 @@ int printCampaignStatus(const std::string& campaign_toml) {
     }
     if (e.status && e.status->state == "running" && e.status->host == host && e.status->pid > 0)
       e.process_alive = ::kill(static_cast<pid_t>(e.status->pid), 0) == 0 || errno == EPERM;
-    const bool live = e.queue_state == "RUNNING" || (e.status && e.status->state == "running" && e.process_alive != false &&
-                                                     !(e.queue_known && !e.status->slurm_job.empty()));
+    // A run file may be open in a running task or local process: then it is not read. A Slurm
+    // task counts as running only while squeue lists it; a local process while its pid lives.
+    const bool says_running = e.status && e.status->state == "running";
+    const bool slurm_task = says_running && !e.status->slurm_job.empty() && e.queue_known;
+    const bool live = e.queue_state == "RUNNING" || (says_running && !slurm_task && e.process_alive != false);
     if (!live) {
-      e.disk = planOneRun(c, names[i], "rods").state;  // nobody has its run file open
-      if (e.disk != RunState::Done && e.queue_state.empty() && !e.job.empty() && queue) e.accounting_state = accountingOf(e.job);
+      e.disk = planOneRun(c, names[i], "rods").state;
+      if (e.disk != RunState::Done && e.queue_state.empty() && !e.job.empty() && queue)
+        e.accounting_state = accountingOf(e.job);
     }
     const RunJudgement j = judgeRun(e);
     ++count[static_cast<int>(j.progress)];
