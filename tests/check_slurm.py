@@ -184,12 +184,21 @@ try:
     assert "waiting" in line0 and array + "_0" in line0, st.stdout
     print("3. task 0 requeued mid-run; --status says: " + line0.strip())
 
-    # 5. Slurm holds a requeued job back for a while (BeginTime): let it start now.
+    # 5. Slurm holds a requeued job back for 2 minutes (BeginTime): the test lets it start after
+    # 10 s. Not at once: a start before slurmd has finished with the job's last run is refused
+    # ("Job credential revoked") and ends the job.
+    held_since = {}
+
     def hurry():
         for line in out(["squeue", "-h", "-r", "-o", "%i %r"]).splitlines():
             job, reason = line.split()[:2]
-            if reason == "BeginTime":
+            if reason != "BeginTime":
+                held_since.pop(job, None)
+                continue
+            held_since.setdefault(job, time.time())
+            if time.time() - held_since[job] > 10:
                 subprocess.run(["scontrol", "update", "JobId=" + job, "StartTime=now"], env=env)
+                del held_since[job]
 
     wait_until(lambda: not out(["squeue", "-h", "-o", "%i"]).strip(), "the array and the summary job to end",
                timeout=600, every=1, during=hurry)
