@@ -47,8 +47,13 @@ def pvbatch(args):
     for _ in range(3):
         xvfb = ["-n", str(random.randint(100, 30000))] if cmd[0].endswith("xvfb-run") else []
         r = subprocess.run(cmd[:2] + xvfb + cmd[2:] + args, capture_output=True, text=True, timeout=600)
-        if r.returncode == 0 or "bad X server connection" not in r.stdout + r.stderr:
+        said = r.stdout + r.stderr
+        # Failures of the X server itself, not of ParaView (xvfb-run waits a few seconds for Xvfb,
+        # which a loaded machine can miss): try again on another display.
+        if r.returncode == 0 or not any(m in said for m in ("bad X server connection", "Xvfb failed to start",
+                                                            "cannot open display", "Could not open display")):
             break
+        print(f"pvbatch: the X server failed (exit {r.returncode}), trying another display", file=sys.stderr)
     assert r.returncode == 0, (args, r.returncode, r.stdout[-3000:], r.stderr[-3000:])
     return r
 
