@@ -18,6 +18,7 @@
 #include "graph_stepper.hpp"
 #include "hash64.hpp"
 #include "hdf5_file.hpp"
+#include "in_flight.hpp"
 #include "state_hash.hpp"
 #include "packing_svg.hpp"
 #include "run_file.hpp"
@@ -272,27 +273,6 @@ void finishOutputs(const Session& s, RunFile& out, DepositionResult& res) {
   writePackingSvg(s.world, res.picture_file, so);
 }
 
-// Rods that no chain of contacts (touching or within the cohesion range) joins to a wall or the
-// floor: falling, alone or in a cluster that met in the air, or bouncing. w.contacts must be
-// current (GraphStepper::syncWorld).
-int rodsInFlight(const World& w) {
-  const ParticleStore& p = w.particles;
-  std::vector<int> parent(static_cast<std::size_t>(p.size()));
-  for (int i = 0; i < p.size(); ++i) parent[i] = i < p.first_mobile ? 0 : i;  // the walls are one support
-  const auto root = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  for (const Contact& c : w.contacts) {
-    if (c.delta < -w.params.cohesion_range) continue;  // detected, not yet touching
-    const int a = root(c.a), b = root(c.b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the walls' root 0 stays a root
-  }
-  int n = 0;
-  for (int i = p.first_mobile; i < p.size(); ++i) n += p.first_mobile == 0 || root(i) != 0;
-  return n;
-}
-
 // Decades the KE per rod fell below its peak since the relaxation clock started.
 double keDecades(const RunProgress& pr) { return pr.ke_ref > 0 && pr.ke > 0 ? std::log10(pr.ke_ref / pr.ke) : 0.0; }
 
@@ -422,7 +402,7 @@ std::string stopReasonAt(const SceneConfig& scene, const RunProgress& pr, const 
 // its decades reached (a cohesive packing that still rings counts; a deposit still falling not).
 Settlement settlementOf(const SceneConfig& scene, const RunProgress& pr, const World& w) {
   Settlement st;
-  st.rods_in_flight = rodsInFlight(w);
+  st.rods_in_flight = rodsInFlightAtEnd(w);  // a rod between micro-bounces is not in flight
   st.ke_decades = keDecades(pr);
   st.ke_orders = scene.real("stop.ke_orders");
   st.settled = pr.landed_time >= 0 && st.rods_in_flight == 0 &&

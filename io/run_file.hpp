@@ -37,7 +37,7 @@ struct SeriesRow {
 // attributes settled, rods_in_flight, ke_decades and ke_orders.
 struct Settlement {
   bool settled = true;
-  int rods_in_flight = 0;  // rods touching nothing at the end
+  int rods_in_flight = 0;  // rods not resting on the walls at the end (core/in_flight.hpp)
   double ke_decades = 0;   // decades KE/rod fell below its peak after the landing
   double ke_orders = 0;    // decades the stop rule asked for
   std::string describe() const;  // "not settled: 661 rods in flight, KE fell 0.06 of 3 decades"
