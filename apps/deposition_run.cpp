@@ -13,6 +13,7 @@
 #include <random>
 
 #include "checkpoint.hpp"
+#include "density_profile.hpp"
 #include "durable_file.hpp"
 #include "feeder.hpp"
 #include "graph_stepper.hpp"
@@ -218,20 +219,20 @@ TimeStepAdvice timeStepAdvice(const SceneConfig& s) {
 }
 
 double bulkAreaFraction(const World& w, double box_width) {
+  // The analysis's own measure (clipped rod areas over its bulk region), on this state.
   const ParticleStore& p = w.particles;
-  double top = 0;
-  for (int i = p.first_mobile; i < p.size(); ++i) top = std::max(top, p.y[0][i]);
-  if (top <= 0) return 0;
-  double lmax = 0;
-  for (const Shape& s : w.shapes) lmax = std::max(lmax, 2 * (s.boundingRadius()));
-  lmax = std::min(lmax, 0.25 * box_width);  // walls are shapes too
-  const double y0 = 0.2 * top, y1 = 0.8 * top, x0 = lmax, x1 = box_width - lmax;
-  if (x1 <= x0) return 0;
-  double area = 0;
-  for (int i = p.first_mobile; i < p.size(); ++i)
-    if (p.y[0][i] >= y0 && p.y[0][i] < y1 && p.x[0][i] >= x0 && p.x[0][i] < x1)
-      area += w.area(i);
-  return area / ((y1 - y0) * (x1 - x0));
+  analysis::Packing rods;
+  rods.box_width = box_width;
+  for (int i = p.first_mobile; i < p.size(); ++i) {
+    const double d = w.shapes[p.shape[i]].aspectRatio();
+    rods.x.push_back(p.x[0][i]);
+    rods.y.push_back(p.y[0][i]);
+    rods.theta.push_back(p.th[0][i]);
+    rods.aspect_ratio.push_back(d);
+    rods.area.push_back(analysis::rodArea(d));
+  }
+  if (rods.rodCount() == 0) return 0;
+  return analysis::areaFraction(rods, analysis::bulkRegion(rods));
 }
 
 namespace {

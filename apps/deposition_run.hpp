@@ -92,8 +92,8 @@ DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions
 DepositionResult resumeDeposition(const std::string& run_dir_or_checkpoint,
                                   const std::vector<std::string>& sets, const DepositionOptions& options);
 
-// Area fraction of the bulk: rods whose centre lies between 0.2 and 0.8 of the deposit height
-// and more than one rod length from the side walls, over that region's area.
+// Area fraction of the bulk as `rods analyze` measures it (analysis::bulkRegion, clipped rod
+// areas: core/analysis/density_profile.hpp), on this state rather than the time-averaged one.
 double bulkAreaFraction(const World& w, double box_width);
 
 }  // namespace rods

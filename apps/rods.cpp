@@ -59,8 +59,8 @@ int report(const rods::DepositionResult& r, const std::string& run) {
     std::printf("candidate pairs found at %llu of the %llu steps run (the others reused them: Verlet skin %g sweep "
                 "diameters)\n",
                 static_cast<unsigned long long>(r.pair_findings), static_cast<unsigned long long>(r.steps_run), r.skin);
-  std::printf("final KE/rod %.3e, bulk area fraction %.4f (rod centres in the bulk; rods analyze gives the exact "
-              "clipped-area value)\n",
+  std::printf("final KE/rod %.3e, bulk area fraction %.4f (of the final state; rods analyze measures it on the "
+              "time-averaged state)\n",
               r.kinetic_energy_per_particle, r.area_fraction);
   std::printf("wrote %s, %s%s%s; checkpoint %s\n", r.run_file.c_str(), r.xdmf_file.c_str(),
               r.picture_file.empty() ? "" : ", ", r.picture_file.c_str(), r.checkpoint_file.c_str());

@@ -2,6 +2,7 @@
 that run.h5 says it should, and apps/figures/paraview_view.py renders a picture (and a frame per
 time step) that is not blank. Skips (exit 77) when paraview, python3-paraview or, without a
 display, xvfb are missing. Usage: check_paraview_view.py RODS SCENE SRC_DIR WORKDIR"""
+import atexit
 import importlib.util
 import json
 import os
@@ -9,6 +10,7 @@ import random
 import shutil
 import subprocess
 import sys
+import time
 
 import h5py
 import numpy as np
@@ -33,27 +35,67 @@ def pvbatch_command():
         skip("pvbatch not found (apt-get install paraview python3-paraview)")
     if importlib.util.find_spec("paraview") is None:
         skip("ParaView's Python modules are missing (apt-get install python3-paraview)")
-    if os.environ.get("DISPLAY"):
-        return [pvbatch]
-    xvfb = shutil.which("xvfb-run")
-    if xvfb is None:
-        skip("no DISPLAY and xvfb-run not found (apt-get install xvfb)")
-    return [xvfb, "-a", pvbatch]
+    if not os.environ.get("DISPLAY") and shutil.which("Xvfb") is None:
+        skip("no DISPLAY and Xvfb not found (apt-get install xvfb)")
+    return [pvbatch]
+
+
+class VirtualDisplay:
+    """An Xvfb of our own on a free display, used only once its socket is there. (xvfb-run -a lost
+    its display to parallel jobs, and on a loaded machine its Xvfb could be gone or not ready when
+    pvbatch opened its window: pvbatch then aborts with "bad X server connection".)"""
+
+    def __init__(self):
+        self.proc = None
+        self.display = os.environ.get("DISPLAY")
+
+    def start(self):
+        self.stop()
+        for _ in range(20):
+            n = random.randint(100, 30000)
+            socket = f"/tmp/.X11-unix/X{n}"
+            if os.path.exists(socket) or os.path.exists(f"/tmp/.X{n}-lock"):
+                continue
+            self.proc = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
+                                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline and self.proc.poll() is None and not os.path.exists(socket):
+                time.sleep(0.1)
+            if self.proc.poll() is None and os.path.exists(socket):
+                time.sleep(0.5)  # the socket is bound before the server accepts; a moment more
+                self.display = f":{n}"
+                return
+            self.stop()
+        raise AssertionError("could not start Xvfb on a free display")
+
+    def stop(self):
+        if self.proc is not None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+            self.proc = None
+
+
+X_FAILURES = ("bad X server connection", "cannot open display", "Could not open display")
+screen = VirtualDisplay()
+atexit.register(screen.stop)
 
 
 def pvbatch(args):
-    # xvfb-run -a starts at display :99 and can lose the race for it to a parallel job ("bad X
-    # server connection"): start the search at a random number, and retry.
-    for _ in range(3):
-        xvfb = ["-n", str(random.randint(100, 30000))] if cmd[0].endswith("xvfb-run") else []
-        r = subprocess.run(cmd[:2] + xvfb + cmd[2:] + args, capture_output=True, text=True, timeout=600)
+    own = not os.environ.get("DISPLAY")
+    for attempt in range(3):
+        if own and (screen.proc is None or screen.proc.poll() is not None):
+            screen.start()
+        env = dict(os.environ, DISPLAY=screen.display)
+        r = subprocess.run(cmd + args, capture_output=True, text=True, timeout=600, env=env)
         said = r.stdout + r.stderr
-        # Failures of the X server itself, not of ParaView (xvfb-run waits a few seconds for Xvfb,
-        # which a loaded machine can miss): try again on another display.
-        if r.returncode == 0 or not any(m in said for m in ("bad X server connection", "Xvfb failed to start",
-                                                            "cannot open display", "Could not open display")):
+        if r.returncode == 0 or not own or not any(m in said for m in X_FAILURES):
             break
-        print(f"pvbatch: the X server failed (exit {r.returncode}), trying another display", file=sys.stderr)
+        # The X server failed, not ParaView: a new one, on another display.
+        print(f"pvbatch: the X server failed (exit {r.returncode}), trying a new one", file=sys.stderr)
+        screen.stop()
     assert r.returncode == 0, (args, r.returncode, r.stdout[-3000:], r.stderr[-3000:])
     return r
 

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "analyze_run.hpp"
+#include "density_profile.hpp"
 #include "deposition_run.hpp"
 #include "hdf5_file.hpp"
 #include "xdmf_writer.hpp"
@@ -39,6 +41,12 @@ TEST_CASE("a tiny deposition writes a complete run file, XDMF and picture", "[de
   CHECK(r.inserted == 12);
   CHECK(r.stop_reason.find("relaxation time cap") != std::string::npos);
   CHECK(r.sim_time >= 0.8 - 1e-9);  // 12 rods at 600/s, then the relaxation cap
+  // The summary's bulk fraction is the analysis's measure of the final state.
+  {
+    const analysis::Packing final_state = packingFromRunFile(r.run_file);
+    CHECK(r.area_fraction > 0);
+    CHECK(r.area_fraction == Approx(analysis::areaFraction(final_state, analysis::bulkRegion(final_state))).epsilon(1e-12));
+  }
 
   h5::File f(r.run_file, h5::File::ReadOnly);
   CHECK(f.attributeText("/", "program") == "rods");

@@ -434,7 +434,7 @@ struct Result {
   double sim_time = 0;
 };
 
-// Bulk area fraction as apps/deposition_run.cpp's bulkAreaFraction: rods whose centre lies
+// Bulk area fraction by rod centres (the deposit summary's measure before rods 0.7.0): rods whose centre lies
 // between 0.2 and 0.8 of the highest centre and more than one rod length from the side walls.
 double bulkAreaFraction(const World& w, double box_width, double d) {
   const ParticleStore& p = w.particles;
