@@ -119,10 +119,7 @@ bool Feeder::misses(const World& w, int i, CoreEnds& ends, const Vec2& p0, const
   const double bound = half + (reach_[p.shape[i]] - s.radius) + clearance;  // no contact beyond it
   if ((c - mid).squaredNorm() > bound * bound) return true;
   if (!ends.known) {
-    const double a = p.th[0][i];
-    const Vec2 u(std::cos(a), std::sin(a));
-    ends.q0 = s.vertexCount() == 2 ? Vec2(c + s.vertices[0].x() * u) : c;
-    ends.q1 = s.vertexCount() == 2 ? Vec2(c + s.vertices[1].x() * u) : c;
+    coreSegment(w, i, ends.q0, ends.q1);
     ends.known = true;
   }
   return !(coreDistance(p0, p1, ends.q0, ends.q1) < clearance);

@@ -1,7 +1,6 @@
 #include "in_flight.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <vector>
 
 #include "contact_geometry.hpp"
@@ -38,20 +37,6 @@ struct Supports {
   }
 };
 
-// A particle's core as a segment: a rod's two end points, or its centre twice.
-void coreOf(const World& w, int i, Vec2& q0, Vec2& q1) {
-  const ParticleStore& p = w.particles;
-  const Shape& s = w.shapes[p.shape[i]];
-  const Vec2 c = p.position(i);
-  if (s.vertexCount() != 2) {
-    q0 = q1 = c;
-    return;
-  }
-  const Vec2 u(std::cos(p.th[0][i]), std::sin(p.th[0][i]));
-  q0 = c + s.vertices[0].x() * u + s.vertices[0].y() * Vec2(-u.y(), u.x());
-  q1 = c + s.vertices[1].x() * u + s.vertices[1].y() * Vec2(-u.y(), u.x());
-}
-
 }  // namespace
 
 int rodsInFlight(const World& w) {
@@ -71,12 +56,12 @@ int rodsInFlightAtEnd(const World& w) {
     for (int i = p.first_mobile; i < p.size(); ++i) {
       if (s.root(i) == 0 || p.velocity(i, w.params.dt).squaredNorm() >= slow) continue;
       Vec2 a0, a1;
-      coreOf(w, i, a0, a1);
+      coreSegment(w, i, a0, a1);
       const double ri = w.shapes[p.shape[i]].radius;
       for (int j = 0; j < p.size(); ++j) {
         if (j == i || s.root(j) == s.root(i)) continue;
         Vec2 b0, b1;
-        coreOf(w, j, b0, b1);
+        coreSegment(w, j, b0, b1);
         if (coreDistance(a0, a1, b0, b1) - ri - w.shapes[p.shape[j]].radius <= kRestingGap) joined |= s.join(i, j);
       }
     }

@@ -77,6 +77,19 @@ double World::kineticEnergy() const {
   return e;
 }
 
+void coreSegment(const World& w, int i, Vec2& q0, Vec2& q1) {
+  const ParticleStore& p = w.particles;
+  const Shape& s = w.shapes[p.shape[i]];
+  const Vec2 c = p.position(i);
+  if (s.vertexCount() != 2) {
+    q0 = q1 = c;
+    return;
+  }
+  const Vec2 u(std::cos(p.th[0][i]), std::sin(p.th[0][i]));
+  q0 = c + s.vertices[0].x() * u;
+  q1 = c + s.vertices[1].x() * u;
+}
+
 void addBox(World& w, double width, double height, double r) {
   if (!(width > 0) || !(height > 0)) throw std::invalid_argument("box width and height must be > 0");
   w.addWall(Vec2(-2 * r, -r), Vec2(width + 2 * r, -r), r);   // bottom

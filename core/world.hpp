@@ -37,6 +37,10 @@ struct World {
   double area(int i) const { return particles.mass[i] / params.density; }
 };
 
+// The core of particle i as a segment: a 2-vertex shape's (a rod's, a wall's) two end points,
+// which lie on its body x axis, or its centre twice for any other shape.
+void coreSegment(const World& w, int i, Vec2& q0, Vec2& q1);
+
 // Adds the paper's box: left, right and bottom walls whose inner faces are x = 0, x = width,
 // y = 0, reaching up to `height`.
 void addBox(World& w, double width, double height, double wall_radius = 0.5);

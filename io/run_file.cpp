@@ -365,13 +365,10 @@ void RunFile::writeFinal(const World& w, const std::string& stop_reason, double 
   const ParticleStore& p = w.particles;
   std::vector<double> ends, radius;
   for (int i = 0; i < p.first_mobile; ++i) {
-    const Shape& s = w.shapes[p.shape[i]];
-    const double c = std::cos(p.th[0][i]), sn = std::sin(p.th[0][i]);
-    for (int k = 0; k < 2; ++k) {
-      ends.push_back(p.x[0][i] + c * s.vertices[k].x());
-      ends.push_back(p.y[0][i] + sn * s.vertices[k].x());
-    }
-    radius.push_back(s.radius);
+    Vec2 q0, q1;
+    coreSegment(w, i, q0, q1);
+    ends.insert(ends.end(), {q0.x(), q0.y(), q1.x(), q1.y()});
+    radius.push_back(w.shapes[p.shape[i]].radius);
   }
   file_.writeReal("/final/walls/endpoints", ends, 4);
   file_.writeReal("/final/walls/radius", radius);
