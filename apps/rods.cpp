@@ -351,6 +351,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.001, 3600.0));
   ben->add_option("--json", bench_json, "also write the results as JSON to this file");
   ben->add_option("--cache", bench_opt.cache_dir, "folder of the cached beds (default: $RODS_BED_CACHE or ~/.cache/rods/beds)");
+  std::string bench_bed = "deposited";
+  ben->add_option("--bed", bench_bed, "deposited (a settled random pile, like a real deposit) or brick (flat rods in rows)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"deposited", "brick"}));
   ben->add_flag("--quiet", bench_quiet, "no progress lines");
 
   std::string info_path;
@@ -394,6 +398,7 @@ int main(int argc, char** argv) {
     if (*inf) return info(info_path);
     if (*ben) {
       bench_opt.progress = !bench_quiet;
+      bench_opt.bed = rods::parseBedKind(bench_bed);
       const rods::ScalingResult r = rods::runScalingBench(bench_opt);
       std::fputs(rods::scalingTable(r).c_str(), stdout);
       if (!bench_json.empty()) {

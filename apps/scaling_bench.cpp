@@ -41,14 +41,15 @@ ScalingResult runScalingBench(const ScalingBenchOptions& o) {
   if (getloadavg(load, 1) == 1) r.load_average = load[0];
   r.aspect_ratio = o.aspect_ratio;
   r.bond_number = o.bond_number;
+  r.bed = o.bed;
   const std::string cache = o.cache_dir.empty() ? defaultBedCache() : o.cache_dir;
-  r.bed_file = settledBedFile(o.count, o.aspect_ratio, o.bond_number, cache);
+  r.bed_file = settledBedFile(o.count, o.aspect_ratio, o.bond_number, cache, 0.5, o.bed);
   if (o.progress) {
-    std::fprintf(stderr, "rods bench: the settled bed of %d rods (d = %g, Bo = %g): %s\n", o.count, o.aspect_ratio,
+    std::fprintf(stderr, "rods bench: the settled %s bed of %d rods (d = %g, Bo = %g): %s\n", bedKindName(o.bed), o.count, o.aspect_ratio,
                  o.bond_number, r.bed_file.c_str());
     std::fflush(stderr);
   }
-  const World bed = settledBed(o.count, o.aspect_ratio, o.bond_number, cache, 0.5, &r.bed_built);
+  const World bed = settledBed(o.count, o.aspect_ratio, o.bond_number, cache, 0.5, &r.bed_built, o.bed);
   r.rods = bed.particles.mobileCount();
   using clock = std::chrono::steady_clock;
   for (int t : threads) {
@@ -86,8 +87,8 @@ ScalingResult runScalingBench(const ScalingBenchOptions& o) {
 std::string scalingTable(const ScalingResult& r) {
   std::ostringstream s;
   char line[256];
-  std::snprintf(line, sizeof line, "settled bed: %d rods, d = %g, Bo = %g (%s%s)\n", r.rods, r.aspect_ratio,
-                r.bond_number, r.bed_file.c_str(), r.bed_built ? ", built now" : "");
+  std::snprintf(line, sizeof line, "settled %s bed: %d rods, d = %g, Bo = %g (%s%s)\n", bedKindName(r.bed), r.rods,
+                r.aspect_ratio, r.bond_number, r.bed_file.c_str(), r.bed_built ? ", built now" : "");
   s << line;
   std::snprintf(line, sizeof line, "machine: %d cores, load average %.2f before the run\n", r.cores, r.load_average);
   s << line;
@@ -110,7 +111,7 @@ std::string scalingTable(const ScalingResult& r) {
 std::string scalingJson(const ScalingResult& r) {
   std::ostringstream s;
   s.precision(10);
-  s << "{\n  \"rods\": " << r.rods << ",\n  \"aspect_ratio\": " << r.aspect_ratio << ",\n  \"bond_number\": "
+  s << "{\n  \"bed\": \"" << bedKindName(r.bed) << "\",\n  \"rods\": " << r.rods << ",\n  \"aspect_ratio\": " << r.aspect_ratio << ",\n  \"bond_number\": "
     << r.bond_number << ",\n  \"cores\": " << r.cores << ",\n  \"load_average\": " << r.load_average
     << ",\n  \"busy\": " << (r.load_average >= kBusyLoad ? "true" : "false") << ",\n  \"points\": [";
   for (std::size_t k = 0; k < r.points.size(); ++k) {

@@ -6,12 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "settled_bed.hpp"
+
 namespace rods {
 
 struct ScalingBenchOptions {
   int count = 6000;
   double aspect_ratio = 5.0;
   double bond_number = 0.0;
+  BedKind bed = BedKind::Deposited;
   std::vector<int> threads;  // empty: 1, 2, 4, ... up to the cores, and the cores
   double seconds = 2.0;      // timed per thread count (after a short warm-up)
   std::string cache_dir;     // settled beds; empty: defaultBedCache()
@@ -29,6 +32,7 @@ struct ScalingPoint {
 struct ScalingResult {
   int rods = 0;
   double aspect_ratio = 0, bond_number = 0;
+  BedKind bed = BedKind::Deposited;
   int cores = 0;
   double load_average = -1;  // 1-minute load average before the run (-1: unknown)
   std::string bed_file;

@@ -21,7 +21,7 @@ constexpr double kDefaultIntervalSeconds = 600.0;
 // The 6000-rod bed is the cached settled one; 100000 rods would take minutes to settle, so that
 // one is a brick lattice run for 200 steps (its rows rest on each other: 2-3 contacts per rod).
 World bed(int n) {
-  if (n <= 24000) return bench::settledBed(n, 5.0, 1e4);
+  if (n <= 24000) return bench::settledBed(n, 5.0, 1e4, 0.5, BedKind::Brick);
   PackedBedSpec spec;
   spec.count = n;
   spec.aspect_ratio = 5.0;

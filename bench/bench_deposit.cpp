@@ -41,7 +41,7 @@ void BM_Deposit(benchmark::State& state) {
   const double d = static_cast<double>(state.range(1));
   const bool fixed = state.range(2) == 1;
   const Case what = static_cast<Case>(state.range(3));
-  World w = bench::settledBed(n, d, 0.0);
+  World w = bench::settledBed(n, d, 0.0, 0.5, BedKind::Brick);
   FeedSpec f;
   f.count = n + 100000;
   f.aspect_ratio = d;

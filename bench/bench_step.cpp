@@ -1,5 +1,5 @@
-// One time step on settled dense beds: the graph stepper at 1..N threads and the serial
-// reference. Reports particle-steps per second, feature contacts per particle, candidate pairs
+// One time step on settled dense beds (deposited random piles; the brick lattices as a labelled
+// extra case, bed:1): the graph stepper at 1..N threads and the serial reference. Reports particle-steps per second, feature contacts per particle, candidate pairs
 // per feature contact and bytes per particle.
 #include <benchmark/benchmark.h>
 
@@ -15,11 +15,11 @@ using namespace rods;
 
 namespace {
 
-const World& bed(int n, double d, double bo) {
-  static std::map<std::tuple<int, double, double>, World> cache;
-  const auto key = std::make_tuple(n, d, bo);
+const World& bed(int n, double d, double bo, BedKind kind = BedKind::Deposited) {
+  static std::map<std::tuple<int, double, double, BedKind>, World> cache;
+  const auto key = std::make_tuple(n, d, bo, kind);
   auto it = cache.find(key);
-  if (it == cache.end()) it = cache.emplace(key, bench::settledBed(n, d, bo)).first;
+  if (it == cache.end()) it = cache.emplace(key, bench::settledBed(n, d, bo, 0.5, kind)).first;
   return it->second;
 }
 
@@ -47,7 +47,7 @@ void BM_GraphStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double d = static_cast<double>(state.range(1));
   const double bo = static_cast<double>(state.range(2));
-  World w = bed(n, d, bo);
+  World w = bed(n, d, bo, state.range(4) == 1 ? BedKind::Brick : BedKind::Deposited);
   GraphOptions o;
   o.threads = static_cast<int>(state.range(3));
   // Layout experiments; results do not depend on either.
@@ -67,7 +67,7 @@ void BM_SerialStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double d = static_cast<double>(state.range(1));
   const double bo = static_cast<double>(state.range(2));
-  World w = bed(n, d, bo);
+  World w = bed(n, d, bo, state.range(3) == 1 ? BedKind::Brick : BedKind::Deposited);
   SerialStepper stepper(w);
   timeSteps(state, w, stepper, 0.0);
 }
@@ -77,7 +77,7 @@ void BM_SerialStep(benchmark::State& state) {
 // 1 = cohesion off (no cohesion nodes), 2 = friction off (no spring nodes, the frictionless law),
 // 3 = everything on plus the in-situ analysis nodes.
 void BM_GraphPruning(benchmark::State& state) {
-  World w = bed(6000, 5, 10000);
+  World w = bed(6000, 5, 10000, BedKind::Brick);  // the bed of the published pruning table
   GraphOptions o;
   o.threads = 1;
   const int variant = static_cast<int>(state.range(0));
@@ -90,12 +90,13 @@ void BM_GraphPruning(benchmark::State& state) {
 }
 
 void graphArgs(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"n", "d", "Bo", "threads"});
+  b->ArgNames({"n", "d", "Bo", "threads", "bed"});  // bed 0: deposited, 1: brick lattice
   const int max_threads = static_cast<int>(std::thread::hardware_concurrency());
   for (int n : {1500, 6000, 24000})
     for (int d : {2, 5, 10})
       for (int bo : {0, 10000})
-        for (int t = 1; t <= max_threads; t *= 2) b->Args({n, d, bo, t});
+        for (int t = 1; t <= max_threads; t *= 2) b->Args({n, d, bo, t, 0});
+  for (int d : {2, 5, 10}) b->Args({6000, d, 0, 1, 1});
 }
 
 }  // namespace
@@ -103,9 +104,9 @@ void graphArgs(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_GraphStep)->Apply(graphArgs)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 BENCHMARK(BM_GraphPruning)->ArgName("variant")->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
 BENCHMARK(BM_SerialStep)
-    ->ArgNames({"n", "d", "Bo"})
-    ->Args({6000, 5, 0})
-    ->Args({6000, 5, 10000})
+    ->ArgNames({"n", "d", "Bo", "bed"})
+    ->Args({6000, 5, 0, 0})
+    ->Args({6000, 5, 10000, 0})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 

@@ -38,6 +38,10 @@ World makePackedBed(const PackedBedSpec& spec, const ModelParams& params) {
   Random rng(spec.seed);
   std::vector<Placed> placed;
   placed.reserve(spec.count);
+  // Rows that can reach under a new rod: two for flat rods, more when tilted rods span rows.
+  const std::size_t window =
+      static_cast<std::size_t>(2 + std::ceil(d * std::sin(std::min(spec.tilt, 0.5 * M_PI)))) * per_row + 2;
+  const auto firstBelow = [&] { return placed.size() > window ? placed.size() - window : std::size_t(0); };
   double shift = 0;
   for (int k = 0; k < spec.count; ++k) {
     const int c = k % per_row;
@@ -48,16 +52,13 @@ World makePackedBed(const PackedBedSpec& spec, const ModelParams& params) {
     auto overlaps = [&](double y) {
       const Vec2 q0 = Vec2(x, y) - u, q1 = Vec2(x, y) + u;
       if (std::min(q0.y(), q1.y()) < 0.5) return true;  // floor face at y = 0
-      // Only the last two rows can be under this rod.
-      const size_t from = placed.size() > size_t(2 * per_row + 2) ? placed.size() - 2 * per_row - 2 : 0;
-      for (size_t j = from; j < placed.size(); ++j)
+      for (std::size_t j = firstBelow(); j < placed.size(); ++j)
         if (coreDistance(q0, q1, placed[j].p0, placed[j].p1) < 1.0) return true;
       return false;
     };
     double lo = 0.5 + std::abs(u.y());
     double hi = lo;
-    for (size_t j = placed.size() > size_t(2 * per_row + 2) ? placed.size() - 2 * per_row - 2 : 0;
-         j < placed.size(); ++j)
+    for (std::size_t j = firstBelow(); j < placed.size(); ++j)
       hi = std::max(hi, std::max(placed[j].p0.y(), placed[j].p1.y()) + 1.0 + std::abs(u.y()) + 1e-9);
     // Lower the rod from above everything in steps smaller than any feature, then bisect the last
     // step: the first overlap met on the way down is the support (holes further down don't count).

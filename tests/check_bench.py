@@ -22,7 +22,8 @@ r = bench("--threads", "1,2", "--json", out)
 assert r.returncode == 0, r.stderr
 print(r.stdout)
 assert "built now" in r.stdout, r.stdout                      # the first call builds the bed
-assert os.path.exists(os.path.join(cache, "bed_n150_d3_bo0_mu0.5_v1.bin"))
+assert os.path.exists(os.path.join(cache, "pile_n150_d3_bo0_mu0.5_v1.bin"))  # the deposited bed by default
+assert "settled deposited bed: 150 rods" in r.stdout, r.stdout
 assert re.search(r"machine: \d+ cores, load average [0-9.]+ before the run", r.stdout), r.stdout
 assert "rods bench: 2 threads:" in r.stderr, r.stderr          # a progress line per thread count
 rows = [l.split() for l in r.stdout.splitlines() if re.match(r"^\s+\d+\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+\d+ %$", l)]
@@ -33,7 +34,7 @@ assert float(rows[0][3]) == 1.0 and rows[0][4] == "100", rows[0]
 
 with open(out) as f:
     j = json.load(f)
-assert j["rods"] == 150 and j["aspect_ratio"] == 3 and j["bond_number"] == 0, j
+assert j["bed"] == "deposited" and j["rods"] == 150 and j["aspect_ratio"] == 3 and j["bond_number"] == 0, j
 assert [p["threads"] for p in j["points"]] == [1, 2], j
 p1, p2 = j["points"]
 assert p1["speedup"] == 1 and p1["efficiency"] == 1, p1
@@ -50,8 +51,16 @@ r = bench("--quiet")
 assert r.returncode == 0 and "built now" not in r.stdout and r.stderr == "", (r.stdout, r.stderr)
 assert re.search(r"^\s+1\s", r.stdout, re.M), r.stdout
 
+# The brick lattice on request: its own cache file, named in the table and the JSON.
+r = bench("--quiet", "--threads", "1", "--bed", "brick", "--json", out)
+assert r.returncode == 0 and "settled brick bed: 150 rods" in r.stdout and "built now" in r.stdout, r.stdout
+assert os.path.exists(os.path.join(cache, "bed_n150_d3_bo0_mu0.5_v1.bin"))
+with open(out) as f:
+    assert json.load(f)["bed"] == "brick"
+
 # Bad input: usage errors (exit 2) that name the option.
-for args, word in ((["--threads", "0"], "--threads"), (["--n", "0"], "--n"), (["--seconds", "-1"], "--seconds")):
+for args, word in ((["--threads", "0"], "--threads"), (["--n", "0"], "--n"), (["--seconds", "-1"], "--seconds"),
+                   (["--bed", "lattice"], "--bed")):
     r = subprocess.run([rods, "bench", "--cache", cache, *args], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and word in r.stderr, (args, r.returncode, r.stderr)
 print("rods bench: table, JSON, cache and refusals checked")
