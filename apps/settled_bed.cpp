@@ -67,8 +67,21 @@ World settledBed(int count, double d, double bo, const std::string& cache_dir, d
     spec.bond_number = bo;
     spec.tries = 512;  // area fraction 0.72 as built at d = 5, 0.78 after settling
     w = makeRandomPile(spec, p);
-    // Each rod rests on one point as built: the pile topples into place over about 1.5 s.
+    // Each rod rests on one point as built: the pile topples into place over about 1.5 s, with
+    // rods falling at up to about 10 w/s. The coarse step resolves cohesion's switch-on only for
+    // gap speeds up to 2 d_c / dt = 10 w/s (docs/model.md), so the pile settles without it; the
+    // cohesion is then switched on for 0.1 s at the paper's step.
+    const double cohesion = w.params.cohesion_force;
+    w.params.cohesion_force = 0.0;
     settle(w, 2.0);
+    if (cohesion > 0.0) {
+      w.params.cohesion_force = cohesion;
+      GraphStepper s(w);
+      s.run(static_cast<std::uint64_t>(0.1 / w.params.dt + 0.5));
+      s.syncWorld();
+      w.step = 0;
+      w.time = 0;
+    }
   }
   std::filesystem::create_directories(cache_dir);
   saveWorldBinary(w, path);

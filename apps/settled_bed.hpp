@@ -2,8 +2,9 @@
 // Settled dense beds for the benchmarks (bench/ and `rods bench`), cached on disk since a
 // 24000-rod bed takes minutes to build:
 // - Deposited (the default): a random pile (core/random_pile.hpp) of tilted rods, settled 2 s at
-//   a coarse step: dense (area fraction about 0.78 at d = 5), random orientations, bounding
-//   boxes that overlap many neighbours, as a real deposit's do.
+//   a coarse step without cohesion, then 0.1 s at the paper's step with it (Bo > 0): dense (area
+//   fraction about 0.78 at d = 5, Bo = 0), random orientations, bounding boxes that overlap many
+//   neighbours, as a real deposit's do.
 // - Brick: makePackedBed's lattice of flat rods settled 0.2 s; thin boxes, few candidate pairs;
 //   kept as a labelled extra case (the beds of the benchmarks before rods 0.7.0).
 // Both end at the paper's step, with the clock at zero.

@@ -74,9 +74,14 @@ void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin,
   }
 }
 
-void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
-                 std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
-                 NarrowphaseStats& stats) {
+namespace {
+
+// The narrowphase over pairs [begin, end), calling store(key, a, b, owner, hit) for each feature
+// contact in key order.
+template <class Store>
+void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
+                           std::size_t begin, std::size_t end, double range, NarrowphaseStats& stats,
+                           Store&& store) {
   const double in_range = w.params.contactRange();
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t id_a = static_cast<std::uint32_t>(pairs[k] >> 32);
@@ -87,17 +92,7 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
     if (!g.boxes[a].overlaps(g.boxes[b])) continue;
     const WorldShape sa = g.shapeOf(w, a), sb = g.shapeOf(w, b);
     forEachFeatureContact(sa, sb, range, [&](int owner, int vertex, int edge, const VertexEdgeHit& h) {
-      Contact& c = out.emplace_back();
-      c.key = FeatureKey::pack(id_a, id_b, owner, vertex, edge);
-      c.a = a;
-      c.b = b;
-      // hit.normal points from the vertex to its edge; store the normal from b to a.
-      const double s = owner == 0 ? -1.0 : 1.0;
-      c.nx = s * h.normal.x();
-      c.ny = s * h.normal.y();
-      c.px = h.point.x();
-      c.py = h.point.y();
-      c.delta = h.delta;
+      store(FeatureKey::pack(id_a, id_b, owner, vertex, edge), a, b, owner, h);
       stats.max_overlap = std::max(stats.max_overlap, h.delta);
       if (h.delta >= -in_range) ++stats.contacts;  // not the pairs detected just beyond d_c
     });
@@ -106,6 +101,55 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
                       Vec2(sb.vx[1], sb.vy[1])))
       ++stats.core_crossings;
   }
+}
+
+// The geometry of a feature contact; hit.normal points from the vertex to its edge, the contact
+// stores the normal from b to a.
+inline void setGeometry(Contact& c, int owner, const VertexEdgeHit& h) {
+  const double s = owner == 0 ? -1.0 : 1.0;
+  c.nx = s * h.normal.x();
+  c.ny = s * h.normal.y();
+  c.px = h.point.x();
+  c.py = h.point.y();
+  c.delta = h.delta;
+}
+
+}  // namespace
+
+bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
+                        std::size_t begin, std::size_t end, double range, std::vector<Contact>& contacts,
+                        NarrowphaseStats& stats) {
+  const std::size_t old_count = contacts.size();
+  std::size_t next = 0;
+  bool same = true;
+  forEachContactOfPairs(w, g, pairs, begin, end, range, stats,
+                        [&](std::uint64_t key, int a, int b, int owner, const VertexEdgeHit& h) {
+                          if (next == contacts.size()) contacts.emplace_back();
+                          Contact& c = contacts[next++];
+                          if (c.key != key || next > old_count) {
+                            same = false;
+                            c.key = key;
+                            c.xi_x = c.xi_y = 0.0;
+                          }
+                          c.a = a;
+                          c.b = b;
+                          setGeometry(c, owner, h);
+                        });
+  contacts.resize(next);
+  return same && next == old_count;
+}
+
+void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
+                 std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
+                 NarrowphaseStats& stats) {
+  forEachContactOfPairs(w, g, pairs, begin, end, range, stats,
+                        [&](std::uint64_t key, int a, int b, int owner, const VertexEdgeHit& h) {
+                          Contact& c = out.emplace_back();
+                          c.key = key;
+                          c.a = a;
+                          c.b = b;
+                          setGeometry(c, owner, h);
+                        });
 }
 
 void carrySprings(const std::vector<Contact>& previous, Contact* next, std::size_t count) {

@@ -57,6 +57,14 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
                  std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
                  NarrowphaseStats& stats);
 
+// narrowphase() into the last step's contact list, rewritten in place: a feature found at the
+// index where the list had the same key keeps that entry's spring (xi, as the last force pass
+// left it), any other starts without one. Returns true when every key matched and the count is
+// unchanged: then the springs are all in place and lists indexed by contact still hold.
+bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
+                        std::size_t begin, std::size_t end, double range, std::vector<Contact>& contacts,
+                        NarrowphaseStats& stats);
+
 // Copies tangential springs from the previous step's contacts (sorted by key) into the new ones
 // (sorted by key) by a merge over both lists: no searches. Keys that vanished are dropped.
 void carrySprings(const std::vector<Contact>& previous, Contact* next, std::size_t count);

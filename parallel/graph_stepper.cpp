@@ -59,6 +59,10 @@ struct Band {
   std::vector<std::int32_t> own_start, own_ref, low_start, low_ref;
   std::vector<std::int32_t> endpoint_code;  // scratch of narrow(): list and slot per endpoint
   std::vector<SpringRecord> springs_prev, springs_next;
+  // The narrowphase rewrites `contacts` in place. While the pairs are kept and it finds exactly
+  // the last step's keys again (most steps of a slow deposition), the incidence lists still hold
+  // and every spring is already in its contact: no rebuild, no lookup.
+  bool same_contacts = false;
   std::int32_t bad_particle = -1;  // non-finite or outside the box after predict
   double max_move = 0;             // largest vertex displacement of an owned particle since the pairs were found
   bool left_domain = false;        // a box outside the layout's domain: lay out again
@@ -433,10 +437,12 @@ void GraphStepper::Impl::broadphase(int b) {
 void GraphStepper::Impl::narrow(int b) {
   Band& band = bands[b];
   const int first_mobile = w.particles.first_mobile;
-  band.contacts.clear();
   band.stats = NarrowphaseStats{};
-  narrowphase(w, geometry, band.pairs.data(), 0, band.pairs.size(), w.params.detectionRange(),
-              band.contacts, band.stats);
+  const bool same_keys = narrowphaseInPlace(w, geometry, band.pairs.data(), 0, band.pairs.size(),
+                                            w.params.detectionRange(), band.contacts, band.stats);
+  // Ownership (the slots below) changes only when pairs are found; then the lists are built anew.
+  band.same_contacts = same_keys && !find_pairs;
+  if (band.same_contacts) return;
   // Incidence lists by counting sort; contacts are visited in key order, so every particle's
   // list is key-ordered.
   const std::size_t n_own = band.owned_next.size();
@@ -481,8 +487,10 @@ void GraphStepper::Impl::narrow(int b) {
 }
 
 void GraphStepper::Impl::springs(int b) {
+  Band& band = bands[b];
+  if (band.same_contacts) return;  // every spring is where the last force pass left it
   const int first_mobile = w.particles.first_mobile;
-  for (Contact& c : bands[b].contacts) {
+  for (Contact& c : band.contacts) {
     const std::int32_t owner = c.a >= first_mobile ? c.a : c.b;
     const int sb = spring_band[owner];
     const SpringRecord* rec = (sb < 0 ? imported_springs.data() : bands[sb].springs_prev.data()) +
