@@ -16,9 +16,12 @@ void WorldGeometry::layout(const World& w) {
   vx.resize(offset[n]);
   shape_info.clear();
   for (const Shape& s : w.shapes) {
-    double inv_e2 = 0.0;
-    if (s.vertexCount() == 2) inv_e2 = 1.0 / (s.vertices[1] - s.vertices[0]).squaredNorm();
-    shape_info.push_back({s.vertexCount(), s.edgeCount(), s.radius, inv_e2});
+    double inv_e2 = 0.0, length = 0.0;
+    if (s.vertexCount() == 2) {
+      inv_e2 = 1.0 / (s.vertices[1] - s.vertices[0]).squaredNorm();
+      if (s.edgeCount() == 1) length = (s.vertices[1] - s.vertices[0]).norm();
+    }
+    shape_info.push_back({s.vertexCount(), s.edgeCount(), s.radius, inv_e2, length});
   }
   vy.resize(offset[n]);
   boxes.resize(n);
@@ -150,6 +153,31 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
                           c.b = b;
                           setGeometry(c, owner, h);
                         });
+}
+
+void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<std::uint64_t>& pairs,
+                           double margin) {
+  const ParticleStore& p = w.particles;
+  // A hair more, so that rounding in the cross products can never drop a pair that touches.
+  const double safety = 1e-9;
+  std::size_t kept = 0;
+  for (const std::uint64_t pair : pairs) {
+    const int a = w.index_of_id[static_cast<std::uint32_t>(pair >> 32)];
+    const int b = w.index_of_id[static_cast<std::uint32_t>(pair)];
+    const WorldGeometry::ShapeInfo& sa = g.shape_info[p.shape[a]];
+    const WorldGeometry::ShapeInfo& sb = g.shape_info[p.shape[b]];
+    bool separated = false;
+    if (sa.edge_length > 0.0 && sb.edge_length > 0.0) {
+      const int oa = g.offset[a], ob = g.offset[b];
+      const Vec2 a0(g.vx[oa], g.vy[oa]), ea(g.vx[oa + 1] - g.vx[oa], g.vy[oa + 1] - g.vy[oa]);
+      const Vec2 b0(g.vx[ob], g.vy[ob]), eb(g.vx[ob + 1] - g.vx[ob], g.vy[ob + 1] - g.vy[ob]);
+      const double reach = sa.radius + sb.radius + margin;
+      separated = separatedAcrossCores(a0, ea, sa.edge_length, b0, eb, sb.edge_length,
+                                       reach + safety * (1.0 + reach));
+    }
+    if (!separated) pairs[kept++] = pair;
+  }
+  pairs.resize(kept);
 }
 
 void carrySprings(const std::vector<Contact>& previous, Contact* next, std::size_t count) {

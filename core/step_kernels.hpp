@@ -24,6 +24,7 @@ struct WorldGeometry {
   struct ShapeInfo {
     int vertex_count, edge_count;
     double radius, inv_edge2;
+    double edge_length;  // |e| of a rod's core (0 for other shapes)
   };
   std::vector<ShapeInfo> shape_info;
 
@@ -64,6 +65,15 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
 bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                         std::size_t begin, std::size_t end, double range, std::vector<Contact>& contacts,
                         NarrowphaseStats& stats);
+
+// Removes from `pairs` (id pairs, sorted; the order is kept) the rod-rod pairs whose cores are
+// separated by a line of one core by more than their sweep radii plus `margin`. With margin =
+// detection range + sqrt(2) skin, such a pair cannot touch before some vertex has moved skin / 2
+// along x or y (when the Verlet skin finds pairs again): a move of m per axis shifts a point by
+// at most sqrt(2) m across any line. Tilted rods have boxes that overlap many neighbours they do
+// not touch; this keeps them out of the kept pairs that the narrowphase tests every step.
+void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<std::uint64_t>& pairs,
+                           double margin);
 
 // Copies tangential springs from the previous step's contacts (sorted by key) into the new ones
 // (sorted by key) by a merge over both lists: no searches. Keys that vanished are dropped.

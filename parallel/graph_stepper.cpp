@@ -432,6 +432,7 @@ void GraphStepper::Impl::broadphase(int b) {
   band.finder.findPairs(layout.grid, band.row0, band.row1, grown, band.members.data(),
                         band.members.size(), w.particles.id.data(), w.particles.first_mobile,
                         band.pairs);
+  dropSeparatedRodPairs(w, geometry, band.pairs, w.params.detectionRange() + std::sqrt(2.0) * skin);
 }
 
 void GraphStepper::Impl::narrow(int b) {

@@ -2,10 +2,12 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "broadphase.hpp"
 #include "random.hpp"
+#include "random_pile.hpp"
 #include "step_kernels.hpp"
 
 using namespace rods;
@@ -72,4 +74,60 @@ TEST_CASE("springs are carried by feature key and dropped when the key vanishes"
   CHECK(next[0].xi_x == 0);
   CHECK(next[1].xi_x == 2);
   CHECK(next[2].xi_x == 0);
+}
+
+TEST_CASE("rod pairs dropped across a core line cannot touch before the skin finds pairs again",
+          "[broadphase][skin]") {
+  // A loose random pile of d = 6 rods in a box: many tilted neighbours with overlapping boxes.
+  RandomPileSpec spec;
+  spec.count = 250;
+  spec.aspect_ratio = 6.0;
+  spec.tries = 4;
+  World w = makeRandomPile(spec);
+  const ParticleStore& p = w.particles;
+  const double skin = 0.3;  // w: a large skin makes the moves below large
+  WorldGeometry g;
+  g.layout(w);
+  computeGeometry(w, g, 0.0, 0, p.size());
+  std::vector<Aabb> grown(g.boxes);
+  for (Aabb& b : grown) b = Aabb{b.x0 - skin / 2, b.y0 - skin / 2, b.x1 + skin / 2, b.y1 + skin / 2};
+  std::vector<std::uint64_t> pairs = bruteForce(grown, p.id, p.first_mobile);
+  const std::vector<std::uint64_t> all = pairs;
+  dropSeparatedRodPairs(w, g, pairs, std::sqrt(2.0) * skin);
+  // Some pairs go, and those kept stay in order.
+  CHECK(pairs.size() < all.size() * 9 / 10);
+  CHECK(std::is_sorted(pairs.begin(), pairs.end()));
+  CHECK(std::includes(all.begin(), all.end(), pairs.begin(), pairs.end()));
+
+  // Move every rod as far as the skin allows before pairs are found again: each vertex less than
+  // skin / 2 along x and along y (centre shift plus vertex reach times the turn, as the stepper
+  // measures it). Every pair in contact afterwards must still be among the kept pairs.
+  Random rng(11);
+  const double reach = 0.5 * (spec.aspect_ratio - 1.0);
+  int touching = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    World moved = w;
+    for (int i = p.first_mobile; i < p.size(); ++i) {
+      const double turn = rng.uniform(-1.0, 1.0) * 0.2 * skin / reach;
+      const double budget = 0.499 * skin - reach * std::abs(turn);
+      moved.particles.x[0][i] += rng.uniform(-budget, budget);
+      moved.particles.y[0][i] += rng.uniform(-budget, budget);
+      moved.particles.th[0][i] += turn;
+    }
+    WorldGeometry gm;
+    gm.layout(moved);
+    computeGeometry(moved, gm, 0.0, 0, p.size());
+    for (const std::uint64_t pair : all) {
+      const int a = moved.index_of_id[static_cast<std::uint32_t>(pair >> 32)];
+      const int b = moved.index_of_id[static_cast<std::uint32_t>(pair)];
+      int hits = 0;
+      forEachFeatureContact(gm.shapeOf(moved, a), gm.shapeOf(moved, b), 0.0,
+                            [&](int, int, int, const VertexEdgeHit&) { ++hits; });
+      if (hits == 0) continue;
+      ++touching;
+      INFO("trial " << trial << ": pair " << (pair >> 32) << "-" << (pair & 0xffffffffu) << " touches");
+      CHECK(std::binary_search(pairs.begin(), pairs.end(), pair));
+    }
+  }
+  CHECK(touching > 20 * 100);  // the moves make many contacts, so the check above has teeth
 }
