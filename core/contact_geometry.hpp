@@ -54,16 +54,20 @@ inline bool vertexEdge(const Vec2& v, const Vec2& x0, const Vec2& e, double r_v,
   return vertexEdge(v, x0, e, e2 > 0.0 ? 1.0 / e2 : 0.0, r_v, r_e, range, hit);
 }
 
-// True when the line through one core separates the other core by more than `reach`: both ends
-// of the other core lie on the same side, farther than reach. Every point of one core is then
-// farther than reach from the other core, so no vertex-edge test of the pair can find a contact.
-// len_a and len_b are the cores' lengths |ea|, |eb| (> 0).
-inline bool separatedAcrossCores(const Vec2& a0, const Vec2& ea, double len_a, const Vec2& b0,
-                                 const Vec2& eb, double len_b, double reach) {
+// True when the two cores are farther apart than `reach` along the normal or the direction of
+// one of them (a separating axis: both ends of the other core beyond reach on the same side of
+// the first core's line, or beyond its ends). Every point of one core is then farther than reach
+// from the other, so no vertex-edge test of the pair can find a contact. len_a and len_b are the
+// cores' lengths |ea|, |eb| (> 0).
+inline bool coresSeparated(const Vec2& a0, const Vec2& ea, double len_a, const Vec2& b0, const Vec2& eb,
+                           double len_b, double reach) {
   auto outside = [reach](const Vec2& origin, const Vec2& e, double len, const Vec2& q0, const Vec2& q1) {
-    const double s0 = cross(e, q0 - origin), s1 = cross(e, q1 - origin);  // signed distances x |e|
     const double limit = reach * len;
-    return (s0 > limit && s1 > limit) || (s0 < -limit && s1 < -limit);
+    const double s0 = cross(e, q0 - origin), s1 = cross(e, q1 - origin);  // across the line, x |e|
+    if ((s0 > limit && s1 > limit) || (s0 < -limit && s1 < -limit)) return true;
+    const double t0 = e.dot(q0 - origin), t1 = e.dot(q1 - origin);  // along it, x |e|
+    const double end = len * len + limit;
+    return (t0 > end && t1 > end) || (t0 < -limit && t1 < -limit);
   };
   return outside(a0, ea, len_a, b0, b0 + eb) || outside(b0, eb, len_b, a0, a0 + ea);
 }

@@ -57,6 +57,18 @@ void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin,
     const double cx = p.x[0][i], cy = p.y[0][i];
     const int o = g.offset[i];
     const double r = s.radius + grow;
+    if (s.vertexCount() == 2) {  // rods and walls: the loop below, unrolled
+      const Vec2& v0 = s.vertices[0];
+      const Vec2& v1 = s.vertices[1];
+      const double x0 = cx + c * v0.x() - sn * v0.y(), y0 = cy + sn * v0.x() + c * v0.y();
+      const double x1 = cx + c * v1.x() - sn * v1.y(), y1 = cy + sn * v1.x() + c * v1.y();
+      g.vx[o] = x0;
+      g.vy[o] = y0;
+      g.vx[o + 1] = x1;
+      g.vy[o + 1] = y1;
+      g.boxes[i] = Aabb{std::min(x0, x1) - r, std::min(y0, y1) - r, std::max(x0, x1) + r, std::max(y0, y1) + r};
+      continue;
+    }
     Aabb box{cx, cy, cx, cy};
     bool first = true;
     for (int k = 0; k < s.vertexCount(); ++k) {
@@ -172,7 +184,7 @@ void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<s
       const Vec2 a0(g.vx[oa], g.vy[oa]), ea(g.vx[oa + 1] - g.vx[oa], g.vy[oa + 1] - g.vy[oa]);
       const Vec2 b0(g.vx[ob], g.vy[ob]), eb(g.vx[ob + 1] - g.vx[ob], g.vy[ob + 1] - g.vy[ob]);
       const double reach = sa.radius + sb.radius + margin;
-      separated = separatedAcrossCores(a0, ea, sa.edge_length, b0, eb, sb.edge_length,
+      separated = coresSeparated(a0, ea, sa.edge_length, b0, eb, sb.edge_length,
                                        reach + safety * (1.0 + reach));
     }
     if (!separated) pairs[kept++] = pair;

@@ -67,7 +67,8 @@ bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint6
                         NarrowphaseStats& stats);
 
 // Removes from `pairs` (id pairs, sorted; the order is kept) the rod-rod pairs whose cores are
-// separated by a line of one core by more than their sweep radii plus `margin`. With margin =
+// farther apart than their sweep radii plus `margin` along the normal or the direction of one
+// core (coresSeparated). With margin =
 // detection range + sqrt(2) skin, such a pair cannot touch before some vertex has moved skin / 2
 // along x or y (when the Verlet skin finds pairs again): a move of m per axis shifts a point by
 // at most sqrt(2) m across any line. Tilted rods have boxes that overlap many neighbours they do
