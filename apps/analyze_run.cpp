@@ -278,7 +278,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
       throw ConfigError(std::string(e.what()) + "; rods analyze takes a run file (RUN/run.h5) or a run folder");
     }
     requireFinal(*f, path);
-    if (const Settlement st = Settlement::of(*f); !st.settled) not_settled = st.describe();
+    if (const Settlement st = readSettlement(*f); !st.settled) not_settled = st.describe();
   }
   AveragingReport report;
   Packing p;

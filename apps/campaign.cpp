@@ -588,7 +588,7 @@ RunResult readResult(const PlannedRun& r) {
   x.h_s_err = a("janssen_h_s_error");
   x.converged = f.attributeInt("/analysis", "janssen_converged") != 0;
   try { x.wall = f.attributeReal("/final", "wall_seconds"); } catch (const std::exception&) {}
-  x.settled = Settlement::of(f).settled;
+  x.settled = readSettlement(f).settled;
   try {  // absent in analyses written before rods 0.5.0
     x.load_sigma_m = a("janssen_load_sigma_m");
     x.load_h_s = a("janssen_load_h_s");

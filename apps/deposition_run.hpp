@@ -10,7 +10,7 @@
 
 #include "run_file.hpp"
 #include "scene_config.hpp"
-#include "stability.hpp"
+#include "scene_spec.hpp"
 #include "world.hpp"
 
 namespace rods {
@@ -49,32 +49,6 @@ struct DepositionResult {
   double skin = 0;
   std::uint64_t steps_run = 0, pair_findings = 0;
 };
-
-// Seconds after the last insertion by which every rod should have landed: twice the fall from
-// the insertion height, plus 1 s. Past it the relaxation clock starts anyway.
-double landingDeadline(const SceneConfig& scene);
-
-// The stop rule of a scene in words, with its numbers (printed before a run).
-std::string stopRuleSummary(const SceneConfig& scene);
-
-// Box sides and heights beyond this many widths are refused: positions must resolve the moves of
-// about 1e-5 w per step, and double precision at 1e6 w resolves 1e-10 w.
-inline constexpr double kMaxBoxExtent = 1e6;
-
-// Checks what the scene's keys imply together (the box it builds, where rods enter); throws
-// ConfigError naming the key that caused the problem. timeStepAdvice calls it first.
-void checkDerivedQuantities(const SceneConfig& scene);
-
-// For a large run (20000 rods or more, or over an hour at 1 M particle-steps/s): its steps,
-// particle-steps, hours, memory and run-file size, as a line to print before it starts (empty
-// for a small run).
-std::string largeRunEstimate(const SceneConfig& scene);
-
-// Builds the world of a scene: box walls, rod shape, model parameters (no particles yet).
-World worldForScene(const SceneConfig& scene);
-
-// The time step the scene affords (core/stability.hpp) from its rods, feed and box.
-TimeStepAdvice timeStepAdvice(const SceneConfig& scene);
 
 // Runs a deposition; throws ConfigError for a bad output folder, one that holds a run (unless
 // options.overwrite), one that another process holds (FolderBusy), or an unsafe time step

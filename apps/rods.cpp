@@ -71,7 +71,8 @@ int deposit(const std::optional<std::string>& scene_path, const std::vector<std:
             const std::string& out, bool quiet, const std::string& dt, bool allow_unsafe_dt, bool overwrite) {
   rods::SceneConfig scene = scene_path ? rods::SceneConfig::fromFile(*scene_path) : rods::SceneConfig();
   for (const std::string& s : sets) scene.set(s);
-  const rods::TimeStepAdvice advice = rods::timeStepAdvice(scene);
+  rods::DepositionSpec spec = rods::DepositionSpec::from(scene);
+  const rods::TimeStepAdvice advice = spec.timeStepAdvice();
   if (dt == "auto") {
     char a[64];
     if (!(advice.auto_dt >= 1e-12) || !std::isfinite(advice.auto_dt)) {
@@ -80,8 +81,8 @@ int deposit(const std::optional<std::string>& scene_path, const std::vector<std:
                     "--dt auto: this scene's safe time step is %.3g s (%s), too small to run; the fastest impact "
                     "comes from feed.max_speed = %g and the fall from the feed height (feed.drop_height, "
                     "feed.insert_height), the stiffest contact from model.k_n = %g and model.bond_number = %g",
-                    advice.safe_dt, advice.summary().c_str(), scene.real("feed.max_speed"), scene.real("model.k_n"),
-                    scene.real("model.bond_number"));
+                    advice.safe_dt, advice.summary().c_str(), spec.feed.max_speed, spec.params.k_n,
+                    spec.bond_number);
       throw rods::ConfigError(m);
     }
     std::snprintf(a, sizeof a, "integration.dt=%.17g", advice.auto_dt);
@@ -89,6 +90,7 @@ int deposit(const std::optional<std::string>& scene_path, const std::vector<std:
   } else if (!dt.empty()) {
     scene.set("integration.dt=" + dt);
   }
+  spec = rods::DepositionSpec::from(scene);  // with the time step
   rods::DepositionOptions o;
   o.out_dir = out;
   o.threads = threads;
@@ -96,14 +98,12 @@ int deposit(const std::optional<std::string>& scene_path, const std::vector<std:
   o.allow_unsafe_dt = allow_unsafe_dt;
   o.overwrite = overwrite;
   std::printf("rods %s: deposit %d rods, d = %g, Bo = %g, mu = %g, dt = %g, feed %s at %g rods/s -> %s\n",
-              rods::kRodsVersion, static_cast<int>(scene.integer("particles.count")),
-              scene.real("particles.aspect_ratio"), scene.real("model.bond_number"),
-              scene.real("model.friction"), scene.real("integration.dt"), scene.text("feed.mode").c_str(),
-              scene.real("feed.rate"), out.c_str());
-  std::printf("time step %g s (%.0f steps per contact period); %s\n", scene.real("integration.dt"),
-              advice.period / scene.real("integration.dt"), advice.summary().c_str());
-  std::printf("%s\n", rods::stopRuleSummary(scene).c_str());
-  if (const std::string e = rods::largeRunEstimate(scene); !e.empty()) std::printf("%s\n", e.c_str());
+              rods::kRodsVersion, spec.count, spec.aspect_ratio, spec.bond_number, spec.params.mu, spec.params.dt,
+              scene.text("feed.mode").c_str(), spec.feed.rate, out.c_str());
+  std::printf("time step %g s (%.0f steps per contact period); %s\n", spec.params.dt, advice.period / spec.params.dt,
+              advice.summary().c_str());
+  std::printf("%s\n", spec.stopRuleSummary().c_str());
+  if (const std::string e = spec.largeRunEstimate(); !e.empty()) std::printf("%s\n", e.c_str());
   std::fflush(stdout);
   return report(rods::runDeposition(scene, o), out);
 }

@@ -7,3 +7,6 @@ target_link_libraries(rods_core PUBLIC Eigen3::Eigen)
 
 # Analysis kernels of the paper's measurements (issue 6).
 add_subdirectory(analysis)
+
+# The deposition protocol (its loop, stop rule, guards).
+add_subdirectory(protocol)

@@ -299,14 +299,7 @@ void RunFile::close() {
   file_.close();
 }
 
-std::string Settlement::describe() const {
-  char b[200];
-  std::snprintf(b, sizeof b, "%s: %d rods in flight, KE fell %.2f of %g decades", settled ? "settled" : "not settled",
-                rods_in_flight, ke_decades, ke_orders);
-  return b;
-}
-
-Settlement Settlement::of(const h5::File& f) {
+Settlement readSettlement(const h5::File& f) {
   Settlement st;
   try {
     st.settled = f.attributeInt("/final", "settled") != 0;

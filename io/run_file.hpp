@@ -20,6 +20,8 @@
 #include "core_geometry.hpp"
 #include "hdf5_file.hpp"
 #include "scene_config.hpp"
+#include "series_row.hpp"
+#include "settlement.hpp"
 #include "world.hpp"
 #include "xdmf_writer.hpp"
 
@@ -27,23 +29,9 @@ namespace rods {
 
 inline constexpr const char* kRodsVersion = "0.7.0";
 
-struct SeriesRow {
-  double time, inserted, kinetic_energy, contacts, max_overlap, steps_per_second;
-  // In-situ columns, written only when the scene asks for them (output.in_situ).
-  double coordination = 0, kinetic_rotational = 0;
-};
-
-// Whether a run's final state is a packing (docs/output.md, "The protocol"): written as /final's
-// attributes settled, rods_in_flight, ke_decades and ke_orders.
-struct Settlement {
-  bool settled = true;
-  int rods_in_flight = 0;  // rods not resting on the walls at the end (core/in_flight.hpp)
-  double ke_decades = 0;   // decades KE/rod fell below its peak after the landing
-  double ke_orders = 0;    // decades the stop rule asked for
-  std::string describe() const;  // "not settled: 661 rods in flight, KE fell 0.06 of 3 decades"
-  // /final's settlement in a run file; runs before rods 0.6.0 do not record one: settled.
-  static Settlement of(const h5::File& run_file);
-};
+// /final's settlement in a run file (attributes settled, rods_in_flight, ke_decades and
+// ke_orders); runs before rods 0.6.0 do not record one: settled.
+Settlement readSettlement(const h5::File& run_file);
 
 // The exit status of `rods deposit` / `rods resume` for a run that ran to its stop unsettled.
 inline constexpr int kExitNotSettled = 5;

@@ -21,6 +21,11 @@ foreach(t ${RODS_PARALLEL_TESTS})
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
 
+# The deposition loop with a recording observer: core and its protocol only.
+add_executable(test_deposition_loop test_deposition_loop.cpp)
+target_link_libraries(test_deposition_loop PRIVATE rods_protocol rods_test_main)
+add_test(NAME test_deposition_loop COMMAND test_deposition_loop)
+
 add_executable(test_picture_xdmf test_picture_xdmf.cpp)
 target_link_libraries(test_picture_xdmf PRIVATE rods_io rods_test_main)
 add_test(NAME test_picture_xdmf COMMAND test_picture_xdmf)

@@ -112,7 +112,7 @@ std::string rejection(const std::string& path) {
 
 TEST_CASE("a checkpoint restores the world bit-exactly and continues identically", "[checkpoint]") {
   const SceneConfig scene = pileScene(0);
-  World w = worldForScene(scene);
+  World w = DepositionSpec::from(scene).world();
   Feeder feeder = [&] {
     FeedSpec f;
     f.count = 40;
@@ -313,7 +313,7 @@ TEST_CASE("resume accepts new output and stop settings and refuses physics chang
 
 TEST_CASE("a checkpoint folder keeps the newest files and clears killed writes", "[checkpoint]") {
   const std::string dir = freshDir("folder");
-  World w = worldForScene(pileScene(0));
+  World w = DepositionSpec::from(pileScene(0)).world();
   CheckpointFolder folder(dir);
   RunProgress pr;
   fs::create_directories(folder.dir());

@@ -41,7 +41,7 @@ SceneConfig smallPile(const std::vector<std::string>& sets = {}) {
 // Runs with the scene's safe step (`--dt auto`); returns "" or the guard's message.
 std::string runAuto(SceneConfig scene, const std::string& name, bool allow_unsafe = false) {
   char dt[64];
-  std::snprintf(dt, sizeof dt, "integration.dt=%.17g", timeStepAdvice(scene).auto_dt);
+  std::snprintf(dt, sizeof dt, "integration.dt=%.17g", DepositionSpec::from(scene).timeStepAdvice().auto_dt);
   scene.set(dt);
   DepositionOptions o;
   o.out_dir = freshDir(name);
@@ -104,7 +104,7 @@ TEST_CASE("dt = 5e-6 is safe for the paper's scenes; the known Gear blow-up is r
     for (const char* bo : {"0", "1e3", "1e4"}) {
       const std::string path = std::string(RODS_SOURCE_DIR) + "/examples/paper_d" + d + "_bo" + bo + ".toml";
       INFO(path);
-      const TimeStepAdvice a = timeStepAdvice(SceneConfig::fromFile(path));
+      const TimeStepAdvice a = DepositionSpec::from(SceneConfig::fromFile(path)).timeStepAdvice();
       CHECK(a.safe_dt >= 5e-6);
       CHECK(a.period / 5e-6 > 50);  // model.md: more than 50 steps per contact period
       CHECK(a.auto_dt <= a.safe_dt);
