@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.22)
 # C is enabled because HDF5's CMake module needs it.
-project(rods VERSION 0.7.0 LANGUAGES C CXX)  # the same as kRodsVersion (io/run_file.hpp)
+project(rods VERSION 0.7.0 LANGUAGES C CXX)  # the one version: kRodsVersion (io/rods_version.hpp.in)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

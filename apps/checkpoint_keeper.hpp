@@ -13,7 +13,8 @@ namespace rods {
 class CheckpointKeeper final : public DepositionObserver {
  public:
   // `out`: the run file (flushed before each checkpoint; its row and snapshot counts go in it).
-  CheckpointKeeper(const std::string& run_dir, RunFile& out, std::string scene_toml, int keep);
+  CheckpointKeeper(const std::string& run_dir, RunFile& out, std::string scene_toml, int keep,
+                   CheckpointHooks hooks = {});
   void started(const World& w, const RunProgress& pr, bool fresh) override;
   // Keeps the state; throws NoSpace, after a checkpoint of it, when the disk runs low.
   void goodState(const World& w, const RunProgress& pr, bool stopping) override;

@@ -118,7 +118,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   if (opt.quiet) settings.progress_every_seconds = 0;
   DepositionLoop loop(settings, s.world, s.feeder, s.progress, stepping);
   RunFileRecorder recorder(out, s.spec.feed.rate);
-  CheckpointKeeper checkpoints(s.out_dir, out, s.scene.toToml(), s.spec.checkpoint.keep);
+  CheckpointKeeper checkpoints(s.out_dir, out, s.scene.toToml(), s.spec.checkpoint.keep, opt.checkpoint_hooks);
   ProgressPrinter printer(opt.quiet);
   loop.addObserver(recorder);  // first: the final state is written before the last checkpoint flushes it
   loop.addObserver(checkpoints);

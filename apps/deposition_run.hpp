@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "checkpoint.hpp"
 #include "run_file.hpp"
 #include "scene_config.hpp"
 #include "scene_spec.hpp"
@@ -21,6 +22,7 @@ struct DepositionOptions {
   bool quiet = false;        // no progress lines
   bool allow_unsafe_dt = false;  // run even if integration.dt exceeds the safe time step
   bool overwrite = false;    // deposit: delete a run the output folder holds (else refuse)
+  CheckpointHooks checkpoint_hooks;  // tests only (apps/test_hooks.hpp)
 };
 
 // A run stopped by a guard (non-finite state, too deep an overlap, energy rising without input);

@@ -24,6 +24,7 @@
 #include "scene_config.hpp"
 #include "slurm_launcher.hpp"
 #include "stop_signals.hpp"
+#include "test_hooks.hpp"
 
 namespace {
 
@@ -97,6 +98,7 @@ int deposit(const std::optional<std::string>& scene_path, const std::vector<std:
   o.quiet = quiet;
   o.allow_unsafe_dt = allow_unsafe_dt;
   o.overwrite = overwrite;
+  o.checkpoint_hooks = rods::checkpointHooksFromEnvironment();
   std::printf("rods %s: deposit %d rods, d = %g, Bo = %g, mu = %g, dt = %g, feed %s at %g rods/s -> %s\n",
               rods::kRodsVersion, spec.count, spec.aspect_ratio, spec.bond_number, spec.params.mu, spec.params.dt,
               scene.text("feed.mode").c_str(), spec.feed.rate, out.c_str());
@@ -112,6 +114,7 @@ int resume(const std::string& path, const std::vector<std::string>& sets, int th
   rods::DepositionOptions o;
   o.threads = threads;
   o.quiet = quiet;
+  o.checkpoint_hooks = rods::checkpointHooksFromEnvironment();
   return report(rods::resumeDeposition(path, sets, o), path);
 }
 

@@ -3,12 +3,9 @@
 
 #include <algorithm>
 #include <cereal/archives/portable_binary.hpp>
-#include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <sstream>
-#include <thread>
 
 #include "durable_file.hpp"
 #include "hash64.hpp"
@@ -84,7 +81,7 @@ std::uint64_t stepOfName(const std::filesystem::path& p) {
 
 namespace {
 void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgress& progress,
-                         const std::string& scene_toml);
+                         const std::string& scene_toml, const CheckpointHooks& hooks);
 }  // namespace
 
 // The structure a complete checkpoint of w has: its attributes and every dataset's length.
@@ -114,10 +111,10 @@ std::uint64_t checkpointBytes(const World& w) {
 }
 
 void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
-                     const std::string& scene_toml) {
+                     const std::string& scene_toml, const CheckpointHooks& hooks) {
   const std::string tmp = path + ".tmp";
   try {
-    writeCheckpointFile(tmp, w, progress, scene_toml);
+    writeCheckpointFile(tmp, w, progress, scene_toml, hooks);
     // Reopen it: only a complete file (every dataset whole, the checksum stored) replaces anything.
     // (Decoding it all again would read the page cache, not the disk, at 2.5 times the write's cost.)
     verifyWritten(tmp, w);
@@ -133,7 +130,7 @@ void writeCheckpoint(const std::string& path, const World& w, const RunProgress&
 namespace {
 
 void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgress& progress,
-                         const std::string& scene_toml) {
+                         const std::string& scene_toml, const CheckpointHooks& hooks) {
   const ParticleStore& p = w.particles;
   Hash64 hash;
   {
@@ -188,9 +185,7 @@ void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgre
     f.setAttribute("/", "state_hash", hex64(stateHash(w)));
     hash.bytes(scene_toml.data(), scene_toml.size());
     f.setAttribute("/", "checksum", hex64(hash.finish()));
-    // For the crash tests only: hold the half-written file open so that a kill lands mid-write.
-    if (const char* stall = std::getenv("RODS_CHECKPOINT_STALL_SECONDS"))
-      std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(stall)));
+    if (hooks.before_close) hooks.before_close();
     f.close();
   }
 }
@@ -272,7 +267,8 @@ Checkpoint readCheckpoint(const std::string& path) {
   return c;
 }
 
-CheckpointFolder::CheckpointFolder(const std::string& run_dir) : dir_(run_dir + "/checkpoints") {}
+CheckpointFolder::CheckpointFolder(const std::string& run_dir, CheckpointHooks hooks)
+    : dir_(run_dir + "/checkpoints"), hooks_(std::move(hooks)) {}
 
 std::string CheckpointFolder::write(const World& w, const RunProgress& progress,
                                     const std::string& scene_toml, int keep) {
@@ -285,7 +281,7 @@ std::string CheckpointFolder::write(const World& w, const RunProgress& progress,
   } catch (const NoSpace& e) {
     throw CheckpointError(std::string(e.what()) + "; the earlier checkpoints are kept");
   }
-  writeCheckpoint(path, w, progress, scene_toml);
+  writeCheckpoint(path, w, progress, scene_toml, hooks_);
   std::error_code ec;
   const std::vector<std::string> all = newestFirst();
   // Never the one just written: a guard's last-good-state checkpoint may be older than others.

@@ -6,6 +6,7 @@
 // all of it is verified on load. Files are written to FILE.tmp, fsynced and renamed, so a crash
 // at any moment leaves either the old or the new checkpoint, never a half-written one.
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,11 +30,18 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What tests inject into checkpoint writing (production code leaves it empty).
+struct CheckpointHooks {
+  // Called with the file written but still open: a crash test holds it here so that its kill
+  // lands mid-write.
+  std::function<void()> before_close;
+};
+
 // `w.contacts` must be current (GraphStepper::syncWorld). Writes PATH.tmp (every write and the
 // close checked), reopens it to check that every dataset is whole, fsyncs and renames it into
 // place; throws CheckpointError (with nothing replaced) when any step fails.
 void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
-                     const std::string& scene_toml);
+                     const std::string& scene_toml, const CheckpointHooks& hooks = {});
 // About how many bytes the checkpoint of w takes.
 std::uint64_t checkpointBytes(const World& w);
 // Reads and verifies format, version and checksum; throws CheckpointError.
@@ -42,7 +50,7 @@ Checkpoint readCheckpoint(const std::string& path);
 // The checkpoints of a run folder: RUN_DIR/checkpoints/step_<step>.h5, the newest `keep` kept.
 class CheckpointFolder {
  public:
-  explicit CheckpointFolder(const std::string& run_dir);
+  explicit CheckpointFolder(const std::string& run_dir, CheckpointHooks hooks = {});
   // Checks the room (CheckpointError naming it), writes the checkpoint of w.step, deletes the oldest beyond `keep` (never the new one) and
   // stale temporary files (left by a killed write); returns the path.
   std::string write(const World& w, const RunProgress& progress, const std::string& scene_toml, int keep);
@@ -52,6 +60,7 @@ class CheckpointFolder {
 
  private:
   std::string dir_;
+  CheckpointHooks hooks_;
 };
 
 }  // namespace rods

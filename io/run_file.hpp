@@ -19,6 +19,7 @@
 
 #include "core_geometry.hpp"
 #include "hdf5_file.hpp"
+#include "rods_version.hpp"
 #include "scene_config.hpp"
 #include "series_row.hpp"
 #include "settlement.hpp"
@@ -26,8 +27,6 @@
 #include "xdmf_writer.hpp"
 
 namespace rods {
-
-inline constexpr const char* kRodsVersion = "0.7.0";
 
 // /final's settlement in a run file (attributes settled, rods_in_flight, ke_decades and
 // ke_orders); runs before rods 0.6.0 do not record one: settled.
