@@ -7,7 +7,7 @@ target_link_libraries(rods_test_main PUBLIC Catch2::Catch2)
 set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase test_collisions
     test_static_contacts test_dynamics test_contact_laws test_energy test_feeder test_in_flight)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
-set(RODS_APP_TESTS test_scene_config test_deposition test_checkpoint test_stability test_analyze_run test_campaign
+set(RODS_APP_TESTS test_deposition test_checkpoint test_stability test_analyze_run test_campaign
     test_slurm_launcher test_campaign_status
     test_averaged_packing test_durable_writes)
 foreach(t ${RODS_TESTS})
@@ -26,6 +26,13 @@ add_executable(test_deposition_loop test_deposition_loop.cpp)
 target_link_libraries(test_deposition_loop PRIVATE rods_protocol rods_test_main)
 add_test(NAME test_deposition_loop COMMAND test_deposition_loop)
 
+# io on its own: scene files and the typed scene.
+add_executable(test_scene_config test_scene_config.cpp)
+target_link_libraries(test_scene_config PRIVATE rods_io rods_test_main)
+add_test(NAME test_scene_config COMMAND test_scene_config)
+add_executable(test_scene_spec test_scene_spec.cpp)
+target_link_libraries(test_scene_spec PRIVATE rods_io rods_test_main)
+add_test(NAME test_scene_spec COMMAND test_scene_spec)
 add_executable(test_picture_xdmf test_picture_xdmf.cpp)
 target_link_libraries(test_picture_xdmf PRIVATE rods_io rods_test_main)
 add_test(NAME test_picture_xdmf COMMAND test_picture_xdmf)

@@ -13,6 +13,7 @@
 #include "xdmf_writer.hpp"
 
 using namespace rods;
+using Catch::Contains;
 
 namespace {
 // 12 rods of d = 3 fed in 0.02 s at a fixed line 1.6 to 4.6 w above the floor: they land within
@@ -200,3 +201,13 @@ TEST_CASE("a feed that the deposit blocks ends the run, not settled, and a longe
   CHECK(longer.steps > r.steps);
 }
 
+// (moved from test_scene_config, which links io only)
+TEST_CASE("an unwritable output folder is an error before any work", "[config]") {
+  SceneConfig c;
+  c.set("particles.count=3");
+  DepositionOptions o;
+  o.out_dir = "/etc/passwd/run";  // below a regular file: cannot be created, even as root
+  o.quiet = true;
+  CHECK_THROWS_AS(runDeposition(c, o), ConfigError);
+  CHECK_THROWS_WITH(runDeposition(c, o), Contains("/etc/passwd/run") && Contains("not writable"));
+}

@@ -1,7 +1,6 @@
 // Scene files: defaults, round trip, and a clear error for every kind of bad input.
 #include <catch2/catch.hpp>
 
-#include "deposition_run.hpp"
 #include "scene_config.hpp"
 
 using namespace rods;
@@ -66,12 +65,3 @@ TEST_CASE("--set overrides with TOML values, bare words as strings, and the same
   CHECK_THROWS_WITH(c.set("box.width=1"), Contains("too narrow for a rod"));
 }
 
-TEST_CASE("an unwritable output folder is an error before any work", "[config]") {
-  SceneConfig c;
-  c.set("particles.count=3");
-  DepositionOptions o;
-  o.out_dir = "/etc/passwd/run";  // below a regular file: cannot be created, even as root
-  o.quiet = true;
-  CHECK_THROWS_AS(runDeposition(c, o), ConfigError);
-  CHECK_THROWS_WITH(runDeposition(c, o), Contains("/etc/passwd/run") && Contains("not writable"));
-}
