@@ -16,9 +16,12 @@
 #include "durable_file.hpp"
 #include "feature_key.hpp"
 #include "hash64.hpp"
+#include "run_schema.hpp"
 #include "state_hash.hpp"
 
 namespace rods {
+
+namespace rs = run_schema;
 
 namespace {
 // Drawing data (core/ and the network) needs no double precision: float32 halves its size.
@@ -33,45 +36,47 @@ std::vector<float> orientationFloats(const std::vector<double>& v) {
   return out;
 }
 
-const char* kSeries[] = {"time", "inserted", "kinetic_energy", "contacts", "max_overlap", "steps_per_second",
-                         "coordination", "kinetic_rotational"};
+const char* const kSeriesColumns[] = {rs::kSeriesTime,        rs::kSeriesInserted,          rs::kSeriesKineticEnergy,
+                                      rs::kSeriesContacts,    rs::kSeriesMaxOverlap,        rs::kSeriesStepsPerSecond,
+                                      rs::kSeriesCoordination, rs::kSeriesKineticRotational};
 constexpr std::size_t kBaseSeries = 6;  // the rest only with output.in_situ
 double SeriesRow::*const kSeriesMembers[] = {&SeriesRow::time, &SeriesRow::inserted, &SeriesRow::kinetic_energy,
                                              &SeriesRow::contacts, &SeriesRow::max_overlap,
                                              &SeriesRow::steps_per_second, &SeriesRow::coordination,
                                              &SeriesRow::kinetic_rotational};
-static_assert(std::size(kSeriesMembers) == std::size(kSeries));
+static_assert(std::size(kSeriesMembers) == std::size(kSeriesColumns));
 }
 
 RunFile::RunFile(const std::string& path, const SceneConfig& scene, const std::string& run_id)
     : file_(path, h5::File::Create) {
-  file_.setAttribute("/", "program", std::string("rods"));
-  file_.setAttribute("/", "version", std::string(kRodsVersion));
+  file_.setAttribute(rs::kRoot, rs::kProgram, std::string("rods"));
+  file_.setAttribute(rs::kRoot, rs::kVersion, std::string(kRodsVersion));
   const std::time_t now = std::time(nullptr);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  file_.setAttribute("/", "created", std::string(stamp));
-  file_.setAttribute("/", "run_id", run_id);
+  file_.setAttribute(rs::kRoot, rs::kCreated, std::string(stamp));
+  file_.setAttribute(rs::kRoot, rs::kRunId, run_id);
   in_situ_ = scene.flag("output.in_situ");
   writeScene(scene);
-  file_.createGroup("/snapshots");
-  file_.createGroup("/series");
+  file_.createGroup(rs::kSnapshots);
+  file_.createGroup(rs::kSeries);
   file_.flush();
 }
 
 RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path, h5::File::ReadWrite) {
   in_situ_ = scene.flag("output.in_situ");
   writeScene(scene);
-  for (const std::string& name : file_.children("/snapshots")) {
-    const std::string g = "/snapshots/" + name;
-    XdmfSnapshot snap{g, file_.attributeReal(g, "time"), static_cast<std::size_t>(file_.attributeInt(g, "count"))};
-    if (file_.exists(g + "/core/points")) {  // older run files have none
-      snap.core_points = file_.length(g + "/core/points") / 2;
-      snap.core_cells = file_.length(g + "/core/cells");
+  for (const std::string& name : file_.children(rs::kSnapshots)) {
+    const std::string g = schemaPath(rs::kSnapshots, name), core = schemaPath(g, rs::kCore);
+    XdmfSnapshot snap{g, file_.attributeReal(g, rs::kTime), static_cast<std::size_t>(file_.attributeInt(g, rs::kCount))};
+    if (file_.exists(schemaPath(core, rs::kCorePoints))) {  // older run files have none
+      snap.core_points = file_.length(schemaPath(core, rs::kCorePoints)) / 2;
+      snap.core_cells = file_.length(schemaPath(core, rs::kCoreCells));
     }
     snapshots_.push_back(snap);
   }
-  series_rows_ = file_.exists("/series/time") ? file_.length("/series/time") : 0;
+  const std::string time = schemaPath(rs::kSeries, rs::kSeriesTime);
+  series_rows_ = file_.exists(time) ? file_.length(time) : 0;
   file_.flush();
 }
 
@@ -101,21 +106,22 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
         throw RunFileUnreadable(e.what());
       }
       h5::File fresh(tmp, h5::File::Create);
-      for (const char* a : {"program", "version", "created", "run_id"})
-        fresh.setAttribute("/", a, old->attributeText("/", a));
-      fresh.createGroup("/series");
-      fresh.createGroup("/snapshots");
-      fresh.copyFrom(*old, "/scene");
+      for (const char* a : {rs::kProgram, rs::kVersion, rs::kCreated, rs::kRunId})
+        fresh.setAttribute(rs::kRoot, a, old->attributeText(rs::kRoot, a));
+      fresh.createGroup(rs::kSeries);
+      fresh.createGroup(rs::kSnapshots);
+      fresh.copyFrom(*old, rs::kScene);
       for (std::size_t k = 0; k < snapshots && lost.empty(); ++k) {
-        char name[32];
-        std::snprintf(name, sizeof name, "/snapshots/%06zu", k);
+        char number[32];
+        std::snprintf(number, sizeof number, "%06zu", k);
+        const std::string name = schemaPath(rs::kSnapshots, number);
         try {
           fresh.copyFrom(*old, name);
           ++copied_snapshots;
         } catch (const h5::WriteError&) {
           throw;  // the disk, not the old file: nothing is replaced
         } catch (const std::exception& e) {
-          lost = "snapshots from " + std::string(name) + " on (" + e.what() + ")";
+          lost = "snapshots from " + name + " on (" + e.what() + ")";
           if (fresh.exists(name)) fresh.remove(name);  // the part copied before the damage
         }
       }
@@ -123,10 +129,11 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
       std::vector<const char*> names;
       series_copied = true;
       try {
-        for (std::size_t k = 0; k < std::size(kSeries); ++k)
-          if (k < kBaseSeries || old->exists(std::string("/series/") + kSeries[k])) names.push_back(kSeries[k]);
+        for (std::size_t k = 0; k < std::size(kSeriesColumns); ++k)
+          if (k < kBaseSeries || old->exists(schemaPath(rs::kSeries, kSeriesColumns[k])))
+            names.push_back(kSeriesColumns[k]);
         for (const char* s : names) {
-          std::vector<double> v = old->readReal(std::string("/series/") + s);
+          std::vector<double> v = old->readReal(schemaPath(rs::kSeries, s));
           if (v.size() < series_rows) throw std::runtime_error("only " + std::to_string(v.size()) + " rows of " + s);
           v.resize(series_rows);
           columns.push_back(std::move(v));
@@ -137,13 +144,14 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
         series_copied = false;
       }
       // Writing the copy is not allowed to fail: a failure here is the disk, not the old file.
-      for (std::size_t k = 0; k < columns.size(); ++k) fresh.appendReal(std::string("/series/") + names[k], columns[k]);
+      for (std::size_t k = 0; k < columns.size(); ++k) fresh.appendReal(schemaPath(rs::kSeries, names[k]), columns[k]);
       fresh.close();
     }
     {
       const h5::File check(tmp, h5::File::ReadOnly);
-      const std::size_t rows = check.exists("/series/time") ? check.length("/series/time") : 0;
-      const std::size_t snaps = check.children("/snapshots").size();
+      const std::string time = schemaPath(rs::kSeries, rs::kSeriesTime);
+      const std::size_t rows = check.exists(time) ? check.length(time) : 0;
+      const std::size_t snaps = check.children(rs::kSnapshots).size();
       if (snaps != copied_snapshots || (series_copied && rows != series_rows))
         throw std::runtime_error("the rebuilt copy " + tmp + " holds " + std::to_string(rows) + " series rows and " +
                                  std::to_string(snaps) + " snapshots where " + std::to_string(series_rows) + " and " +
@@ -202,13 +210,13 @@ void RunFile::rewriteGroups(const std::string& path, const std::vector<std::stri
 }
 
 void RunFile::writeScene(const SceneConfig& scene) {
-  file_.setAttribute("/", "scene_toml", scene.toToml());
-  if (!file_.exists("/scene")) file_.createGroup("/scene");
+  file_.setAttribute(rs::kRoot, rs::kSceneToml, scene.toToml());
+  if (!file_.exists(rs::kScene)) file_.createGroup(rs::kScene);
   for (const auto& [key, value] : scene.values()) {
-    if (const auto* i = std::get_if<std::int64_t>(&value)) file_.setAttribute("/scene", key, *i);
-    else if (const auto* d = std::get_if<double>(&value)) file_.setAttribute("/scene", key, *d);
-    else if (const auto* b = std::get_if<bool>(&value)) file_.setAttribute("/scene", key, std::int64_t(*b));
-    else file_.setAttribute("/scene", key, std::get<std::string>(value));
+    if (const auto* i = std::get_if<std::int64_t>(&value)) file_.setAttribute(rs::kScene, key, *i);
+    else if (const auto* d = std::get_if<double>(&value)) file_.setAttribute(rs::kScene, key, *d);
+    else if (const auto* b = std::get_if<bool>(&value)) file_.setAttribute(rs::kScene, key, std::int64_t(*b));
+    else file_.setAttribute(rs::kScene, key, std::get<std::string>(value));
   }
 }
 
@@ -230,26 +238,26 @@ XdmfSnapshot RunFile::writeParticles(const World& w, const std::string& g) {
     ids[k] = p.id[i];
   }
   file_.createGroup(g);
-  file_.writeReal(g + "/position", pos, 2);
-  file_.writeReal(g + "/velocity", vel, 2);
-  file_.writeReal(g + "/theta", theta);
-  file_.writeReal(g + "/omega", omega);
-  file_.writeReal(g + "/aspect_ratio", aspect);
-  file_.writeUInt32(g + "/id", ids);
-  file_.setAttribute(g, "time", w.time);
-  file_.setAttribute(g, "step", static_cast<std::int64_t>(w.step));
-  file_.setAttribute(g, "count", static_cast<std::int64_t>(n));
+  file_.writeReal(schemaPath(g, rs::kPosition), pos, 2);
+  file_.writeReal(schemaPath(g, rs::kVelocity), vel, 2);
+  file_.writeReal(schemaPath(g, rs::kTheta), theta);
+  file_.writeReal(schemaPath(g, rs::kOmega), omega);
+  file_.writeReal(schemaPath(g, rs::kAspectRatio), aspect);
+  file_.writeUInt32(schemaPath(g, rs::kId), ids);
+  file_.setAttribute(g, rs::kTime, w.time);
+  file_.setAttribute(g, rs::kStep, static_cast<std::int64_t>(w.step));
+  file_.setAttribute(g, rs::kCount, static_cast<std::int64_t>(n));
   const CoreGeometry core = coreGeometry(w, m0, p.size());
-  writeCores(core, g + "/core");
-  file_.write(g + "/core/orientation", orientationFloats(core.orientation));
+  writeCores(core, schemaPath(g, rs::kCore));
+  file_.write(schemaPath(schemaPath(g, rs::kCore), rs::kCoreOrientation), orientationFloats(core.orientation));
   return {g, w.time, static_cast<std::size_t>(n), core.radius.size(), core.cells.size()};
 }
 
 void RunFile::writeCores(const CoreGeometry& core, const std::string& g) {
   file_.createGroup(g);
-  file_.write(g + "/points", asFloats(core.points), 2);
-  file_.write(g + "/radius", asFloats(core.radius));
-  file_.write(g + "/cells", core.cells);
+  file_.write(schemaPath(g, rs::kCorePoints), asFloats(core.points), 2);
+  file_.write(schemaPath(g, rs::kCoreRadius), asFloats(core.radius));
+  file_.write(schemaPath(g, rs::kCoreCells), core.cells);
 }
 
 XdmfIndex RunFile::xdmfIndex() const {
@@ -259,9 +267,9 @@ XdmfIndex RunFile::xdmfIndex() const {
 }
 
 void RunFile::writeSnapshot(const World& w) {
-  char name[32];
-  std::snprintf(name, sizeof name, "/snapshots/%06zu", snapshots_.size());
-  snapshots_.push_back(writeParticles(w, name));
+  char number[32];
+  std::snprintf(number, sizeof number, "%06zu", snapshots_.size());
+  snapshots_.push_back(writeParticles(w, schemaPath(rs::kSnapshots, number)));
   flush();
 }
 
@@ -270,17 +278,17 @@ void RunFile::appendSeries(const SeriesRow& r) { pending_.push_back(r); }
 void RunFile::writePendingSeries() {
   if (pending_.empty()) return;
   std::vector<double> column(pending_.size());
-  const std::size_t columns = in_situ_ ? std::size(kSeries) : kBaseSeries;
+  const std::size_t columns = in_situ_ ? std::size(kSeriesColumns) : kBaseSeries;
   for (std::size_t k = 0; k < columns; ++k) {
     for (std::size_t r = 0; r < pending_.size(); ++r) column[r] = pending_[r].*kSeriesMembers[k];
-    file_.appendReal(std::string("/series/") + kSeries[k], column);
+    file_.appendReal(schemaPath(rs::kSeries, kSeriesColumns[k]), column);
   }
   series_rows_ += pending_.size();
   pending_.clear();
 }
 
 void RunFile::markUnstable(const std::string& diagnostic) {
-  file_.setAttribute("/", "unstable", diagnostic);
+  file_.setAttribute(rs::kRoot, rs::kUnstable, diagnostic);
   flush();
 }
 
@@ -290,8 +298,8 @@ void RunFile::flush() {
 }
 
 void RunFile::setFeedRate(double requested, double achieved) {
-  file_.setAttribute("/final", "feed_rate_requested", requested);
-  file_.setAttribute("/final", "feed_rate_achieved", achieved);
+  file_.setAttribute(rs::kFinal, rs::kFeedRateRequested, requested);
+  file_.setAttribute(rs::kFinal, rs::kFeedRateAchieved, achieved);
 }
 
 void RunFile::close() {
@@ -302,10 +310,10 @@ void RunFile::close() {
 Settlement readSettlement(const h5::File& f) {
   Settlement st;
   try {
-    st.settled = f.attributeInt("/final", "settled") != 0;
-    st.rods_in_flight = static_cast<int>(f.attributeInt("/final", "rods_in_flight"));
-    st.ke_decades = f.attributeReal("/final", "ke_decades");
-    st.ke_orders = f.attributeReal("/final", "ke_orders");
+    st.settled = f.attributeInt(rs::kFinal, rs::kSettled) != 0;
+    st.rods_in_flight = static_cast<int>(f.attributeInt(rs::kFinal, rs::kRodsInFlight));
+    st.ke_decades = f.attributeReal(rs::kFinal, rs::kKeDecades);
+    st.ke_orders = f.attributeReal(rs::kFinal, rs::kKeOrders);
   } catch (const std::exception&) {
     return Settlement{};
   }
@@ -314,14 +322,14 @@ Settlement readSettlement(const h5::File& f) {
 
 void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds,
                          const Settlement& settlement) {
-  final_ = writeParticles(w, "/final");
-  file_.setAttribute("/final", "stop_reason", stop_reason);
-  file_.setAttribute("/final", "settled", std::int64_t{settlement.settled});
-  file_.setAttribute("/final", "rods_in_flight", std::int64_t{settlement.rods_in_flight});
-  file_.setAttribute("/final", "ke_decades", settlement.ke_decades);
-  file_.setAttribute("/final", "ke_orders", settlement.ke_orders);
-  file_.setAttribute("/final", "wall_seconds", wall_seconds);
-  file_.setAttribute("/final", "state_hash", hex64(stateHash(w)));
+  final_ = writeParticles(w, rs::kFinal);
+  file_.setAttribute(rs::kFinal, rs::kStopReason, stop_reason);
+  file_.setAttribute(rs::kFinal, rs::kSettled, std::int64_t{settlement.settled});
+  file_.setAttribute(rs::kFinal, rs::kRodsInFlight, std::int64_t{settlement.rods_in_flight});
+  file_.setAttribute(rs::kFinal, rs::kKeDecades, settlement.ke_decades);
+  file_.setAttribute(rs::kFinal, rs::kKeOrders, settlement.ke_orders);
+  file_.setAttribute(rs::kFinal, rs::kWallSeconds, wall_seconds);
+  file_.setAttribute(rs::kFinal, rs::kStateHash, hex64(stateHash(w)));
   const std::size_t n = w.contacts.size();
   std::vector<std::uint64_t> key(n);
   std::vector<std::uint32_t> a(n), b(n);
@@ -336,24 +344,25 @@ void RunFile::writeFinal(const World& w, const std::string& stop_reason, double 
     overlap[k] = c.delta;
     force[2 * k] = c.fx; force[2 * k + 1] = c.fy;
   }
-  file_.createGroup("/final/contacts");
-  file_.writeUInt64("/final/contacts/key", key);
-  file_.writeUInt32("/final/contacts/a", a);
-  file_.writeUInt32("/final/contacts/b", b);
-  file_.writeReal("/final/contacts/normal", normal, 2);
-  file_.writeReal("/final/contacts/point", point, 2);
-  file_.writeReal("/final/contacts/overlap", overlap);
-  file_.writeReal("/final/contacts/force", force, 2);
+  const auto contacts = [](const char* name) { return schemaPath(rs::kFinalContacts, name); };
+  file_.createGroup(rs::kFinalContacts);
+  file_.writeUInt64(contacts(rs::kContactKey), key);
+  file_.writeUInt32(contacts(rs::kContactA), a);
+  file_.writeUInt32(contacts(rs::kContactB), b);
+  file_.writeReal(contacts(rs::kContactNormal), normal, 2);
+  file_.writeReal(contacts(rs::kContactPoint), point, 2);
+  file_.writeReal(contacts(rs::kContactOverlap), overlap);
+  file_.writeReal(contacts(rs::kContactForce), force, 2);
   // The network as lines for viewers (run.xmf's "contacts" grid).
   const ContactNetwork net = contactNetwork(w);
   std::vector<std::uint32_t> line_nodes(3 * n);
   for (std::size_t k = 0; k < line_nodes.size(); ++k) line_nodes[k] = static_cast<std::uint32_t>(k);
-  file_.writeReal("/final/contacts/network_points", net.points, 2);
-  file_.write("/final/contacts/network_cells", line_nodes, 3);
-  file_.writeReal("/final/contacts/normal_force", net.normal_force);
-  file_.writeReal("/final/contacts/tangential_force", net.tangential_force);
-  file_.write("/final/contacts/cohesive", net.cohesive);
-  network_ = {"/final/contacts", n};
+  file_.writeReal(contacts(rs::kNetworkPoints), net.points, 2);
+  file_.write(contacts(rs::kNetworkCells), line_nodes, 3);
+  file_.writeReal(contacts(rs::kNetworkNormalForce), net.normal_force);
+  file_.writeReal(contacts(rs::kNetworkTangentialForce), net.tangential_force);
+  file_.write(contacts(rs::kNetworkCohesive), net.cohesive);
+  network_ = {rs::kFinalContacts, n};
   // Walls, so that readers can draw the box: endpoints (m x 4) and radius (m).
   const ParticleStore& p = w.particles;
   std::vector<double> ends, radius;
@@ -363,11 +372,11 @@ void RunFile::writeFinal(const World& w, const std::string& stop_reason, double 
     ends.insert(ends.end(), {q0.x(), q0.y(), q1.x(), q1.y()});
     radius.push_back(w.shapes[p.shape[i]].radius);
   }
-  file_.writeReal("/final/walls/endpoints", ends, 4);
-  file_.writeReal("/final/walls/radius", radius);
+  file_.writeReal(schemaPath(rs::kFinalWalls, rs::kWallEndpoints), ends, 4);
+  file_.writeReal(schemaPath(rs::kFinalWalls, rs::kWallRadius), radius);
   const CoreGeometry walls = coreGeometry(w, 0, p.first_mobile);
-  writeCores(walls, "/final/walls/core");
-  walls_ = {"/final/walls", static_cast<std::size_t>(p.first_mobile), walls.radius.size(), walls.cells.size()};
+  writeCores(walls, schemaPath(rs::kFinalWalls, rs::kCore));
+  walls_ = {rs::kFinalWalls, static_cast<std::size_t>(p.first_mobile), walls.radius.size(), walls.cells.size()};
   flush();
 }
 

@@ -1,5 +1,6 @@
 #include "xdmf_writer.hpp"
 
+#include "run_schema.hpp"
 #include "xml_escape.hpp"
 
 #include <charconv>
@@ -9,6 +10,8 @@
 #include <stdexcept>
 
 namespace rods {
+
+namespace rs = run_schema;
 namespace {
 
 std::string unescapeXml(const std::string& text) {
@@ -99,17 +102,17 @@ class GridText {
 
 // The per-particle datasets every snapshot holds.
 void particleAttributes(GridText& t, const char* center, const std::string& g, std::size_t n) {
-  t.attribute("theta", center, n, false, kFloat64, g + "/theta");
-  t.attribute("omega", center, n, false, kFloat64, g + "/omega");
-  t.attribute("aspect_ratio", center, n, false, kFloat64, g + "/aspect_ratio");
-  t.attribute("id", center, n, false, kUInt32, g + "/id");
-  t.attribute("velocity", center, n, true, kFloat64, g + "/velocity");
+  t.attribute("theta", center, n, false, kFloat64, schemaPath(g, rs::kTheta));
+  t.attribute("omega", center, n, false, kFloat64, schemaPath(g, rs::kOmega));
+  t.attribute("aspect_ratio", center, n, false, kFloat64, schemaPath(g, rs::kAspectRatio));
+  t.attribute("id", center, n, false, kUInt32, schemaPath(g, rs::kId));
+  t.attribute("velocity", center, n, true, kFloat64, schemaPath(g, rs::kVelocity));
 }
 
 void coreGrid(GridText& t, const std::string& g, std::size_t n, std::size_t points, std::size_t cells) {
-  t.mixedTopology(n, cells, g + "/core/cells");
-  t.geometry(points, kFloat32, g + "/core/points");
-  t.attribute("radius", "Node", points, false, kFloat32, g + "/core/radius");
+  t.mixedTopology(n, cells, schemaPath(schemaPath(g, rs::kCore), rs::kCoreCells));
+  t.geometry(points, kFloat32, schemaPath(schemaPath(g, rs::kCore), rs::kCorePoints));
+  t.attribute("radius", "Node", points, false, kFloat32, schemaPath(schemaPath(g, rs::kCore), rs::kCoreRadius));
 }
 
 void snapshotGrid(GridText& t, const XdmfSnapshot& s, const std::string& g) {
@@ -117,13 +120,13 @@ void snapshotGrid(GridText& t, const XdmfSnapshot& s, const std::string& g) {
         << "        <Time Value=\"" << exactNumber(s.time) << "\"/>\n";
   if (s.core_points > 0) {
     coreGrid(t, g, s.count, s.core_points, s.core_cells);
-    t.attribute("orientation", "Cell", s.count, false, kFloat32, g + "/core/orientation");
+    t.attribute("orientation", "Cell", s.count, false, kFloat32, schemaPath(schemaPath(g, rs::kCore), rs::kCoreOrientation));
     particleAttributes(t, "Cell", g, s.count);
   } else {
     // Points need no connectivity: Polyvertex with one node per element is implicit.
     t.out << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << s.count
           << "\" NodesPerElement=\"1\"/>\n";
-    t.geometry(s.count, kFloat64, g + "/position");
+    t.geometry(s.count, kFloat64, schemaPath(g, rs::kPosition));
     particleAttributes(t, "Node", g, s.count);
   }
   t.out << "      </Grid>\n";
@@ -140,15 +143,15 @@ void contactsGrid(GridText& t, const XdmfNetwork& c) {
   const std::string g = normalizedGroup(c.group);
   const std::size_t m = c.count;
   t.out << "    <Grid Name=\"contacts\" GridType=\"Uniform\">\n";
-  t.polylineTopology(m, 3, g + "/network_cells");
-  t.geometry(3 * m, kFloat64, g + "/network_points");
-  t.attribute("normal_force", "Cell", m, false, kFloat64, g + "/normal_force");
-  t.attribute("tangential_force", "Cell", m, false, kFloat64, g + "/tangential_force");
-  t.attribute("cohesive", "Cell", m, false, kUInt8, g + "/cohesive");
-  t.attribute("overlap", "Cell", m, false, kFloat64, g + "/overlap");
-  t.attribute("a", "Cell", m, false, kUInt32, g + "/a");
-  t.attribute("b", "Cell", m, false, kUInt32, g + "/b");
-  t.attribute("force", "Cell", m, true, kFloat64, g + "/force");
+  t.polylineTopology(m, 3, schemaPath(g, rs::kNetworkCells));
+  t.geometry(3 * m, kFloat64, schemaPath(g, rs::kNetworkPoints));
+  t.attribute("normal_force", "Cell", m, false, kFloat64, schemaPath(g, rs::kNetworkNormalForce));
+  t.attribute("tangential_force", "Cell", m, false, kFloat64, schemaPath(g, rs::kNetworkTangentialForce));
+  t.attribute("cohesive", "Cell", m, false, kUInt8, schemaPath(g, rs::kNetworkCohesive));
+  t.attribute("overlap", "Cell", m, false, kFloat64, schemaPath(g, rs::kContactOverlap));
+  t.attribute("a", "Cell", m, false, kUInt32, schemaPath(g, rs::kContactA));
+  t.attribute("b", "Cell", m, false, kUInt32, schemaPath(g, rs::kContactB));
+  t.attribute("force", "Cell", m, true, kFloat64, schemaPath(g, rs::kContactForce));
   t.out << "    </Grid>\n";
 }
 

@@ -60,6 +60,10 @@ add_test(NAME rods_cli_resume
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.py $<TARGET_FILE:rods>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/pile.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-resume)
 
+# The run file's names agree in io/run_schema.hpp and apps/figures/run_schema.py.
+add_test(NAME run_schema_names
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_schema.py ${CMAKE_SOURCE_DIR})
+
 # The figure scripts on synthetic run files.
 add_subdirectory(figures)
 

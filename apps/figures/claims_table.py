@@ -17,36 +17,37 @@ sys.dont_write_bytecode = True
 import numpy as np  # noqa: E402
 
 import common  # noqa: E402
+import run_schema as rs  # noqa: E402
 
 
 def measures(run):
     m = {}
-    m["phi"] = run.attrs["bulk_fraction"]
-    h, frac = run.dataset("density/height"), run.dataset("density/fraction")
+    m["phi"] = run.attrs[rs.ANALYSIS_BULK_FRACTION]
+    h, frac = run.dataset(rs.DENSITY_HEIGHT), run.dataset(rs.DENSITY_FRACTION)
     inner = frac[(h > 0.1) & (h < 0.9)]
     m["profile_spread"] = float(np.std(inner) / np.mean(inner)) if inner.size and np.mean(inner) > 0 else math.nan
-    th, f = run.dataset("orientation/theta"), run.dataset("orientation/density")
+    th, f = run.dataset(rs.ORIENTATION_THETA), run.dataset(rs.ORIENTATION_DENSITY)
     flat = (th < math.radians(15)) | (th > math.pi - math.radians(15))
     stand = abs(th - math.pi / 2) < math.radians(15)
     m["f_flat"] = float(np.mean(f[flat])) * math.pi  # in units of the isotropic 1/pi
     m["f_stand"] = float(np.mean(f[stand])) * math.pi
     peak = math.degrees(float(th[int(np.argmax(f))]))
     m["theta_peak"] = min(peak, 180.0 - peak)  # from the horizontal: 5 and 175 degrees are alike
-    r, q = run.dataset("correlation/r"), run.dataset("correlation/q")
+    r, q = run.dataset(rs.CORRELATION_R), run.dataset(rs.CORRELATION_Q)
     ok = np.isfinite(q)
     m["q_first"] = float(np.nanmax(q[ok & (r < 1.5)])) if np.any(ok & (r < 1.5)) else math.nan
     d = run.d
     near_d = ok & (r > 0.7 * d) & (r < 1.3 * d)
     m["q_near_d"] = float(np.max(q[near_d])) if np.any(near_d) else math.nan
-    phi, p = run.dataset("principal/phi"), run.dataset("principal/density")
+    phi, p = run.dataset(rs.PRINCIPAL_PHI), run.dataset(rs.PRINCIPAL_DENSITY)
     vertical = abs(phi - math.pi / 2) < math.radians(30)
     width = phi[1] - phi[0] if phi.size > 1 else math.pi
     m["p_vertical"] = float(np.sum(p[vertical]) * width)
-    conv = bool(run.attrs.get("janssen_converged", 0))
-    m["sigma_m"] = run.attrs["janssen_sigma_m"] if conv else math.nan
-    m["h_s"] = run.attrs["janssen_h_s"] if conv else math.nan
+    conv = bool(run.attrs.get(rs.JANSSEN_PREFIX + rs.FIT_CONVERGED, 0))
+    m["sigma_m"] = run.attrs[rs.JANSSEN_PREFIX + rs.FIT_SIGMA_M] if conv else math.nan
+    m["h_s"] = run.attrs[rs.JANSSEN_PREFIX + rs.FIT_HS] if conv else math.nan
     m["converged"] = conv
-    m["rods"] = int(run.attrs["rods"])
+    m["rods"] = int(run.attrs[rs.ANALYSIS_RODS])
     return m
 
 

@@ -16,6 +16,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import h5py  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_schema as rs  # noqa: E402
+
 
 class FigureError(Exception):
     """A problem with the inputs; reported as 'error: ...' and exit code 1."""
@@ -46,15 +49,15 @@ class Run:
         except OSError as exc:
             raise FigureError(f"{path}: not a readable HDF5 file ({exc})")
         with f:
-            self.scene = {k: _scalar(v) for k, v in f["scene"].attrs.items()} if "scene" in f else {}
-            self.has_analysis = "analysis" in f
+            self.scene = {k: _scalar(v) for k, v in f[rs.SCENE].attrs.items()} if rs.SCENE in f else {}
+            self.has_analysis = rs.ANALYSIS in f
             if need_analysis and not self.has_analysis:
                 raise FigureError(
                     f"{path} has no /analysis group; run `rods analyze {path}` first")
             self.attrs = {}
             self.data = {}
             if self.has_analysis:
-                group = f["analysis"]
+                group = f[rs.ANALYSIS]
                 self.attrs = {k: _scalar(v) for k, v in group.attrs.items()}
 
                 def visit(name, obj):
@@ -64,20 +67,20 @@ class Run:
                 group.visititems(visit)
             self.final = None
             if need_final:
-                if "final" not in f:
-                    raise FigureError(f"{path}: no /final group (the run did not finish)")
-                g = f["final"]
-                self.final = {k: np.asarray(g[k][()]) for k in ("position", "theta", "aspect_ratio")
+                if rs.FINAL not in f:
+                    raise FigureError(f"{path}: no {rs.FINAL} group (the run did not finish)")
+                g = f[rs.FINAL]
+                self.final = {k: np.asarray(g[k][()]) for k in (rs.POSITION, rs.THETA, rs.ASPECT_RATIO)
                               if k in g}
-                if "position" not in self.final or "theta" not in self.final:
-                    raise FigureError(f"{path}: /final lacks position or theta")
-                walls = g.get("walls")
-                if walls is not None and "endpoints" in walls:
-                    ends = np.asarray(walls["endpoints"][()], dtype=float).reshape(-1, 4)
-                    if "radius" in walls:
-                        radius = np.asarray(walls["radius"][()], dtype=float).reshape(-1)
+                if rs.POSITION not in self.final or rs.THETA not in self.final:
+                    raise FigureError(f"{path}: {rs.FINAL} lacks {rs.POSITION} or {rs.THETA}")
+                walls = f.get(rs.FINAL_WALLS)
+                if walls is not None and rs.WALL_ENDPOINTS in walls:
+                    ends = np.asarray(walls[rs.WALL_ENDPOINTS][()], dtype=float).reshape(-1, 4)
+                    if rs.WALL_RADIUS in walls:
+                        radius = np.asarray(walls[rs.WALL_RADIUS][()], dtype=float).reshape(-1)
                     else:
-                        radius = np.atleast_1d(_scalar(walls.attrs.get("radius", 0.5)))
+                        radius = np.atleast_1d(_scalar(walls.attrs.get(rs.WALL_RADIUS, 0.5)))
                     self.final["walls"] = ends
                     self.final["wall_radius"] = np.broadcast_to(radius, (len(ends),)).copy()
 
@@ -91,20 +94,20 @@ class Run:
 
     @property
     def d(self):
-        return float(self.value("aspect_ratio", "particles.aspect_ratio", float("nan")))
+        return float(self.value(rs.ANALYSIS_ASPECT_RATIO, "particles.aspect_ratio", float("nan")))
 
     @property
     def bo(self):
-        return float(self.value("bond_number", "model.bond_number", float("nan")))
+        return float(self.value(rs.ANALYSIS_BOND_NUMBER, "model.bond_number", float("nan")))
 
     @property
     def seed(self):
-        return int(self.value("seed", "run.seed", 0))
+        return int(self.value(rs.ANALYSIS_SEED, "run.seed", 0))
 
     def dataset(self, name):
         """An /analysis dataset (relative name like 'density/height'); FigureError if absent."""
         if name not in self.data:
-            raise FigureError(f"{self.path}: /analysis/{name} is missing; rerun `rods analyze {self.path}`")
+            raise FigureError(f"{self.path}: {rs.path(rs.ANALYSIS, name)} is missing; rerun `rods analyze {self.path}`")
         return self.data[name]
 
     def label(self, seed=False):
@@ -157,7 +160,7 @@ def table_groups(runs, measures):
     are another row."""
     groups = {}
     for run in runs:
-        groups.setdefault((run.d, run.bo, int(run.attrs["rods"])), []).append(measures(run))
+        groups.setdefault((run.d, run.bo, int(run.attrs[rs.ANALYSIS_RODS])), []).append(measures(run))
     return sorted(groups.items())
 
 

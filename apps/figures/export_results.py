@@ -16,9 +16,12 @@ import sys
 import h5py
 import numpy as np
 
-FINAL = ("position", "theta", "id", "aspect_ratio")
-CONTACTS = ("a", "b", "force", "point")
-SERIES = ("time", "inserted", "kinetic_energy", "contacts")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_schema as rs  # noqa: E402
+
+FINAL = (rs.POSITION, rs.THETA, rs.ID, rs.ASPECT_RATIO)
+CONTACTS = (rs.CONTACT_A, rs.CONTACT_B, rs.CONTACT_FORCE, rs.CONTACT_POINT)
+SERIES = (rs.SERIES_TIME, rs.SERIES_INSERTED, rs.SERIES_KINETIC_ENERGY, rs.SERIES_CONTACTS)
 
 
 def copy_attrs(src, dst):
@@ -59,29 +62,29 @@ def target_of(out_dir, path):
 def export(path, target):
     src_path = run_file_of(path)
     with h5py.File(src_path, "r") as src:
-        for g in ("scene", "analysis", "final"):
+        for g in (rs.SCENE, rs.ANALYSIS, rs.FINAL):
             if g not in src:
-                raise ValueError(f"{src_path} has no /{g}" + ("; run `rods analyze` first" if g == "analysis" else ""))
+                raise ValueError(f"{src_path} has no {g}" + ("; run `rods analyze` first" if g == rs.ANALYSIS else ""))
         os.makedirs(os.path.dirname(target), exist_ok=True)
         tmp = target + ".tmp"
         with h5py.File(tmp, "w") as dst:
             copy_attrs(src, dst)
             dst.attrs["exported_from"] = os.path.abspath(src_path)
-            copy_tree(src["scene"], dst.create_group("scene"))
-            copy_tree(src["analysis"], dst.create_group("analysis"))
-            series = dst.create_group("series")
+            copy_tree(src[rs.SCENE], dst.create_group(rs.SCENE))
+            copy_tree(src[rs.ANALYSIS], dst.create_group(rs.ANALYSIS))
+            series = dst.create_group(rs.SERIES)
             for k in SERIES:
-                if k in src["series"]:
-                    copy_dataset(src["series"][k], series, k)
-            final = dst.create_group("final")
-            copy_attrs(src["final"], final)
+                if k in src[rs.SERIES]:
+                    copy_dataset(src[rs.SERIES][k], series, k)
+            final = dst.create_group(rs.FINAL)
+            copy_attrs(src[rs.FINAL], final)
             for k in FINAL:
-                copy_dataset(src["final"][k], final, k)
-            if "walls" in src["final"]:
-                copy_tree(src["final"]["walls"], final.create_group("walls"))
-            contacts = final.create_group("contacts")
+                copy_dataset(src[rs.FINAL][k], final, k)
+            if rs.FINAL_WALLS in src:
+                copy_tree(src[rs.FINAL_WALLS], dst.create_group(rs.FINAL_WALLS))
+            contacts = dst.create_group(rs.FINAL_CONTACTS)
             for k in CONTACTS:
-                copy_dataset(src["final"]["contacts"][k], contacts, k)
+                copy_dataset(src[rs.FINAL_CONTACTS][k], contacts, k)
         os.replace(tmp, target)
     return os.path.getsize(target), os.path.getsize(src_path)
 

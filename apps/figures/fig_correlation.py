@@ -7,6 +7,7 @@ sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import run_schema as rs  # noqa: E402
 from common import np, plt  # noqa: E402
 from fig_orientation import plot_group  # noqa: E402
 
@@ -18,7 +19,7 @@ def make(runs, out):
     for ax, (d, group) in zip(axes, by_d.items()):
         for bo, same in common.group_by(group, lambda r: r.bo).items():
             plot_group(ax, same, colours[bo], f"Bo={common.fmt_bo(bo)}",
-                       "correlation/r", "correlation/q", x_scale=1.0 / d)
+                       rs.CORRELATION_R, rs.CORRELATION_Q, x_scale=1.0 / d)
         ax.axhline(0, color="k", lw=0.6)
         ax.set_title(f"d={common.fmt_num(d)}")
         ax.set_xlabel("r / d")

@@ -7,6 +7,7 @@ sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import run_schema as rs  # noqa: E402
 from common import np, plt  # noqa: E402
 
 MARKERS = "osv^D<>ph*"
@@ -18,8 +19,8 @@ def make(runs, out):
     many_seeds = len(runs) != len({(r.d, r.bo) for r in runs})
     fig, ax = plt.subplots(figsize=(6.0, 4.5))
     for run in sorted(runs, key=lambda r: (r.d, r.bo, r.seed)):
-        h = run.dataset("density/height")
-        phi = run.dataset("density/fraction")
+        h = run.dataset(rs.DENSITY_HEIGHT)
+        phi = run.dataset(rs.DENSITY_FRACTION)
         ok = np.isfinite(h) & np.isfinite(phi)
         ax.plot(h[ok], phi[ok], marker=MARKERS[ds.index(run.d) % len(MARKERS)], ms=4,
                 color=colours[run.bo], lw=1, label=run.label(seed=many_seeds))

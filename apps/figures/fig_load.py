@@ -10,6 +10,7 @@ sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import run_schema as rs  # noqa: E402
 from common import np, plt  # noqa: E402
 
 MARKERS = "os^vD<>ph*"
@@ -17,15 +18,15 @@ MARKERS = "os^vD<>ph*"
 
 def fit_label(run):
     a = run.attrs
-    sm, hs = a.get("janssen_load_sigma_m", np.nan), a.get("janssen_load_h_s", np.nan)
-    if not (bool(a.get("janssen_load_converged", 0)) and np.isfinite(sm) and np.isfinite(hs)):
+    sm, hs = a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_SIGMA_M, np.nan), a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_HS, np.nan)
+    if not (bool(a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_CONVERGED, 0)) and np.isfinite(sm) and np.isfinite(hs)):
         return False, "fit did not converge"
-    sme, hse = a.get("janssen_load_sigma_m_error", np.nan), a.get("janssen_load_h_s_error", np.nan)
+    sme, hse = a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_SIGMA_M_ERROR, np.nan), a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_HS_ERROR, np.nan)
     return True, rf"$\sigma_m$={sm:.3g}$\pm${sme:.2g}, $h_s/W$={hs:.3g}$\pm${hse:.2g}"
 
 
 def make(runs, out):
-    with_load = [r for r in runs if "load/depth" in r.data]
+    with_load = [r for r in runs if rs.LOAD_DEPTH in r.data]
     if not with_load:
         raise common.FigureError("no run has /analysis/load (analyses before rods 0.5.0); rerun "
                                  "`rods analyze RUN --average stored` or `--average auto`")
@@ -36,16 +37,16 @@ def make(runs, out):
         for bo, same in common.group_by(group, lambda r: r.bo).items():
             for i, run in enumerate(sorted(same, key=lambda r: r.seed)):
                 name = f"Bo={common.fmt_bo(bo)}" + (f", seed {run.seed}" if len(same) > 1 else "")
-                x, t = run.dataset("load/depth"), run.dataset("load/vertical_stress")
+                x, t = run.dataset(rs.LOAD_DEPTH), run.dataset(rs.LOAD_VERTICAL_STRESS)
                 converged, text = fit_label(run)
                 load_ax.plot(x, t, MARKERS[i % len(MARKERS)], ms=3.5, mfc="none", color=colours[bo],
                              label=f"{name}: {text}")
-                load_ax.plot(x, run.dataset("load/weight"), "--", lw=0.9, color=colours[bo])
+                load_ax.plot(x, run.dataset(rs.LOAD_WEIGHT), "--", lw=0.9, color=colours[bo])
                 if converged and len(x):
-                    sm, hs = run.attrs["janssen_load_sigma_m"], run.attrs["janssen_load_h_s"]
+                    sm, hs = run.attrs[rs.JANSSEN_LOAD_PREFIX + rs.FIT_SIGMA_M], run.attrs[rs.JANSSEN_LOAD_PREFIX + rs.FIT_HS]
                     xs = np.linspace(0, float(np.max(x)), 200)
                     load_ax.plot(xs, sm * (1 - np.exp(-xs / hs)), "-", lw=1.2, color=colours[bo])
-                xw, sw = run.dataset("wall/depth"), run.dataset("wall/normal_stress")
+                xw, sw = run.dataset(rs.WALL_DEPTH), run.dataset(rs.WALL_NORMAL_STRESS)
                 keep = np.isfinite(sw)
                 wall_ax.plot(xw[keep], sw[keep], MARKERS[i % len(MARKERS)] + "-", ms=3, lw=0.6,
                              mfc="none", color=colours[bo], label=name)

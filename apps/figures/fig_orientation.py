@@ -7,6 +7,7 @@ sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import run_schema as rs  # noqa: E402
 from common import np, plt  # noqa: E402
 
 
@@ -37,7 +38,7 @@ def make(runs, out):
     for ax, (d, group) in zip(axes, by_d.items()):
         for bo, same in common.group_by(group, lambda r: r.bo).items():
             plot_group(ax, same, colours[bo], f"Bo={common.fmt_bo(bo)}",
-                       "orientation/theta", "orientation/density", x_scale=180.0 / np.pi)
+                       rs.ORIENTATION_THETA, rs.ORIENTATION_DENSITY, x_scale=180.0 / np.pi)
         ax.set_title(f"d={common.fmt_num(d)}")
         ax.set_xlabel(r"$\theta$ (degrees from the horizontal)")
         ax.set_ylabel(r"$f(\theta)$ (1/rad)")

@@ -8,6 +8,7 @@ sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import run_schema as rs  # noqa: E402
 from common import np, plt  # noqa: E402
 
 MARKERS = "os^vD<>ph*"
@@ -15,11 +16,11 @@ MARKERS = "os^vD<>ph*"
 
 def fit_label(run):
     a = run.attrs
-    sm, hs = a.get("janssen_sigma_m", np.nan), a.get("janssen_h_s", np.nan)
-    converged = bool(a.get("janssen_converged", 0)) and np.isfinite(sm) and np.isfinite(hs)
+    sm, hs = a.get(rs.JANSSEN_PREFIX + rs.FIT_SIGMA_M, np.nan), a.get(rs.JANSSEN_PREFIX + rs.FIT_HS, np.nan)
+    converged = bool(a.get(rs.JANSSEN_PREFIX + rs.FIT_CONVERGED, 0)) and np.isfinite(sm) and np.isfinite(hs)
     if not converged:
         return False, "fit did not converge"
-    sme, hse = a.get("janssen_sigma_m_error", np.nan), a.get("janssen_h_s_error", np.nan)
+    sme, hse = a.get(rs.JANSSEN_PREFIX + rs.FIT_SIGMA_M_ERROR, np.nan), a.get(rs.JANSSEN_PREFIX + rs.FIT_HS_ERROR, np.nan)
     return True, (rf"$\sigma_m$={sm:.3g}$\pm${sme:.2g}, $h_s/W$={hs:.3g}$\pm${hse:.2g}")
 
 
@@ -31,8 +32,8 @@ def make(runs, out):
         xmax = 0.0
         for bo, same in common.group_by(group, lambda r: r.bo).items():
             for i, run in enumerate(sorted(same, key=lambda r: r.seed)):
-                x = run.dataset("pressure/depth")
-                p = run.dataset("pressure/pressure")
+                x = run.dataset(rs.PRESSURE_DEPTH)
+                p = run.dataset(rs.PRESSURE_PRESSURE)
                 ok = np.isfinite(x) & np.isfinite(p)
                 if ok.any():
                     xmax = max(xmax, float(x[ok].max()))
@@ -41,7 +42,7 @@ def make(runs, out):
                 ax.plot(x[ok], p[ok], MARKERS[i % len(MARKERS)], ms=4, color=colours[bo],
                         mfc="none", label=f"{name}: {text}")
                 if converged:
-                    sm, hs = run.attrs["janssen_sigma_m"], run.attrs["janssen_h_s"]
+                    sm, hs = run.attrs[rs.JANSSEN_PREFIX + rs.FIT_SIGMA_M], run.attrs[rs.JANSSEN_PREFIX + rs.FIT_HS]
                     xs = np.linspace(0, max(float(x[ok].max()) if ok.any() else 1.0, 1e-9), 200)
                     ax.plot(xs, sm * (1 - np.exp(-xs / hs)), "-", color=colours[bo], lw=1.2)
         ax.set_title(f"d={common.fmt_num(d)}")

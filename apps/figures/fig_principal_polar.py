@@ -7,6 +7,7 @@ sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import run_schema as rs  # noqa: E402
 from common import np, plt  # noqa: E402
 
 
@@ -16,12 +17,12 @@ def make(runs, out):
     many_seeds = len(runs) != len({(r.d, r.bo) for r in runs})
     fig, axes = common.panel_grid(len(runs), ncols_max=4, size=(3.6, 3.8), projection="polar")
     # One radial scale for every rose, so that the panels compare.
-    peaks = [np.nanmax(r.dataset("principal/density")) for r in runs
-             if np.isfinite(r.dataset("principal/density")).any()]
+    peaks = [np.nanmax(r.dataset(rs.PRINCIPAL_DENSITY)) for r in runs
+             if np.isfinite(r.dataset(rs.PRINCIPAL_DENSITY)).any()]
     rmax = 1.05 * max(peaks + [1 / np.pi])
     for ax, run in zip(axes, runs):
-        phi = run.dataset("principal/phi")
-        p = run.dataset("principal/density")
+        phi = run.dataset(rs.PRINCIPAL_PHI)
+        p = run.dataset(rs.PRINCIPAL_DENSITY)
         ok = np.isfinite(phi) & np.isfinite(p)
         phi, p = phi[ok], p[ok]
         if len(phi):

@@ -17,24 +17,25 @@ sys.dont_write_bytecode = True
 import numpy as np  # noqa: E402
 
 import common  # noqa: E402
+import run_schema as rs  # noqa: E402
 from claims_table import mean_sd, plain_bo  # noqa: E402
 
 
 def measures(run):
     a = run.attrs
-    x, t = run.dataset("load/depth"), run.dataset("load/vertical_stress")
-    g, s = run.dataset("load/weight"), run.dataset("load/wall_support")
-    xw, sw, tw = run.dataset("wall/depth"), run.dataset("wall/normal_stress"), run.dataset("wall/shear_stress")
+    x, t = run.dataset(rs.LOAD_DEPTH), run.dataset(rs.LOAD_VERTICAL_STRESS)
+    g, s = run.dataset(rs.LOAD_WEIGHT), run.dataset(rs.LOAD_WALL_SUPPORT)
+    xw, sw, tw = run.dataset(rs.WALL_DEPTH), run.dataset(rs.WALL_NORMAL_STRESS), run.dataset(rs.WALL_SHEAR_STRESS)
     m = {"rods": int(a["rods"]), "depth": a["y_max"] / a["box_width"]}
     nan = math.nan
     if x.size:
         m.update(load=t[-1], weight=g[-1], wall_share=s[-1] / g[-1] if g[-1] > 0 else nan)
     else:
         m.update(load=nan, weight=nan, wall_share=nan)
-    conv = bool(a.get("janssen_load_converged", 0))
+    conv = bool(a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_CONVERGED, 0))
     m["converged"] = conv
-    m["sigma_m"] = a.get("janssen_load_sigma_m", nan) if conv else nan
-    m["h_s"] = a.get("janssen_load_h_s", nan) if conv else nan
+    m["sigma_m"] = a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_SIGMA_M, nan) if conv else nan
+    m["h_s"] = a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_HS, nan) if conv else nan
     lower = xw > 0.5 * m["depth"]
     if np.any(lower) and x.size:
         load_at_bands = np.interp(xw[lower], x, t)
@@ -53,7 +54,7 @@ def main(argv):
     runs = common.table_runs(argv, __doc__)
     if isinstance(runs, int):
         return runs
-    missing = [r.path for r in runs if "load/depth" not in r.data]
+    missing = [r.path for r in runs if rs.LOAD_DEPTH not in r.data]
     if missing:
         print(f"error: no /analysis/load in {', '.join(missing)}; rerun `rods analyze RUN --average stored` "
               "(or --average auto for analyses before rods 0.5.0)", file=sys.stderr)

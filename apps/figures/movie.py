@@ -15,6 +15,7 @@ sys.dont_write_bytecode = True  # keep the source tree free of __pycache__
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
+import run_schema as rs  # noqa: E402
 from common import np, plt  # noqa: E402
 from fig_snapshots import stadiums  # noqa: E402
 from matplotlib import animation  # noqa: E402
@@ -27,10 +28,10 @@ MARGIN = 1.0  # in w, around the walls and the highest rod
 class Frame:
     def __init__(self, group, name):
         self.name = name
-        self.time = float(group.attrs["time"])
-        self.position = np.asarray(group["position"][()], float).reshape(-1, 2)
-        self.theta = np.asarray(group["theta"][()], float).reshape(-1)
-        self.aspect = np.asarray(group["aspect_ratio"][()], float).reshape(-1)
+        self.time = float(group.attrs[rs.TIME])
+        self.position = np.asarray(group[rs.POSITION][()], float).reshape(-1, 2)
+        self.theta = np.asarray(group[rs.THETA][()], float).reshape(-1)
+        self.aspect = np.asarray(group[rs.ASPECT_RATIO][()], float).reshape(-1)
 
     def capsules(self):
         half = 0.5 * (self.aspect - 1.0)
@@ -51,17 +52,17 @@ def read_run(path):
     except OSError as exc:
         raise common.FigureError(f"{h5}: not a readable HDF5 file ({exc})")
     with f:
-        frames = [Frame(f["snapshots"][k], k) for k in sorted(f["snapshots"])] if "snapshots" in f else []
+        frames = [Frame(f[rs.SNAPSHOTS][k], k) for k in sorted(f[rs.SNAPSHOTS])] if rs.SNAPSHOTS in f else []
         walls = None
-        if "final" in f:
-            final = Frame(f["final"], "final")
+        if rs.FINAL in f:
+            final = Frame(f[rs.FINAL], rs.FINAL)
             if not frames or final.time > frames[-1].time:
                 frames.append(final)
-            if "walls" in f["final"]:
-                w = f["final/walls"]
-                walls = (np.asarray(w["endpoints"][()], float).reshape(-1, 4),
-                         np.asarray(w["radius"][()], float).reshape(-1))
-        scene = {k: common._scalar(v) for k, v in f["scene"].attrs.items()} if "scene" in f else {}
+            if rs.FINAL_WALLS in f:
+                w = f[rs.FINAL_WALLS]
+                walls = (np.asarray(w[rs.WALL_ENDPOINTS][()], float).reshape(-1, 4),
+                         np.asarray(w[rs.WALL_RADIUS][()], float).reshape(-1))
+        scene = {k: common._scalar(v) for k, v in f[rs.SCENE].attrs.items()} if rs.SCENE in f else {}
     if not frames:
         raise common.FigureError(f"{h5} holds no snapshots")
     return frames, walls, scene

@@ -138,8 +138,10 @@ def title_text(run_xmf, rods, time):
     label = ""
     try:  # the scene from run.h5, when h5py is there (Debian's python3-h5py)
         import h5py
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import run_schema as rs
         with h5py.File(os.path.join(os.path.dirname(run_xmf), "run.h5"), "r") as f:
-            s = f["scene"].attrs
+            s = f[rs.SCENE].attrs
             label = f"d = {float(s['particles.aspect_ratio']):g}, Bo = {float(s['model.bond_number']):g}, "
     except Exception:  # noqa: BLE001 - a title without the scene is still a title
         pass
