@@ -7,5 +7,7 @@ target_link_libraries(rods_app PUBLIC rods_parallel rods_io rods_analysis)
 # The campaign runs the figure scripts of this source tree.
 target_compile_definitions(rods_app PRIVATE RODS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-add_executable(rods rods.cpp)
+# The program: one file per command (apps/commands/).
+add_executable(rods rods.cpp commands/deposit.cpp commands/resume.cpp commands/run_report.cpp commands/analyze.cpp
+               commands/campaign.cpp commands/bench.cpp commands/info.cpp)
 target_link_libraries(rods PRIVATE rods_app CLI11::CLI11)

@@ -13,12 +13,15 @@
 #include "hash64.hpp"
 #include "hdf5_file.hpp"
 #include "run_file.hpp"
+#include "run_schema.hpp"
 #include "run_lock.hpp"
 #include "scene_config.hpp"
 #include "state_hash.hpp"
 #include "stop_signals.hpp"
 
 namespace rods {
+
+namespace rs = run_schema;
 
 using analysis::Packing;
 
@@ -34,7 +37,7 @@ void throwIfStopRequested(const char* where) {
 void requireRunFile(const h5::File& f, const std::string& path) {
   std::string program;
   try {
-    program = f.attributeText("/", "program");
+    program = f.attributeText(rs::kRoot, rs::kProgram);
   } catch (const std::exception&) {
   }
   if (program == "rods") return;
@@ -50,18 +53,18 @@ void requireRunFile(const h5::File& f, const std::string& path) {
 
 const h5::File& requireFinal(const h5::File& f, const std::string& path) {
   requireRunFile(f, path);
-  if (!f.exists("/final"))
+  if (!f.exists(rs::kFinal))
     throw std::runtime_error("run file '" + path + "' has no /final state (the run did not finish; rods resume it)");
   return f;
 }
 
 // Box width, rho and g from the run's scene.
 void setSceneUnits(const h5::File& f, Packing& p) {
-  const double d = f.attributeReal("/scene", "particles.aspect_ratio");
-  const double width = f.attributeReal("/scene", "box.width");
+  const double d = f.attributeReal(rs::kScene, "particles.aspect_ratio");
+  const double width = f.attributeReal(rs::kScene, "box.width");
   p.box_width = width > 0 ? width : 20.0 * d;
-  p.density = f.attributeReal("/scene", "model.density");
-  p.gravity = f.attributeReal("/scene", "model.gravity");
+  p.density = f.attributeReal(rs::kScene, "model.density");
+  p.gravity = f.attributeReal(rs::kScene, "model.gravity");
 }
 
 }  // namespace
@@ -98,7 +101,7 @@ AveragingRequest parseAveraging(const std::string& text, int threads) {
 std::string finalCheckpointOf(const std::string& path) {
   const h5::File f(path, h5::File::ReadOnly);
   requireFinal(f, path);
-  const std::string hash = f.attributeText("/final", "state_hash");
+  const std::string hash = f.attributeText(rs::kFinal, rs::kStateHash);
   const std::string run_dir = std::filesystem::path(path).parent_path().string();
   const CheckpointFolder folder(run_dir.empty() ? "." : run_dir);
   for (const std::string& file : folder.newestFirst()) {
@@ -119,10 +122,10 @@ Packing packingFromRunFile(const std::string& path) {
   requireFinal(f, path);
   Packing p;
   setSceneUnits(f, p);
-  const std::vector<double> pos = f.readReal("/final/position");
-  p.theta = f.readReal("/final/theta");
-  p.aspect_ratio = f.readReal("/final/aspect_ratio");
-  const std::vector<std::uint64_t> ids = f.read<std::uint64_t>("/final/id");
+  const std::vector<double> pos = f.readReal(schemaPath(rs::kFinal, rs::kPosition));
+  p.theta = f.readReal(schemaPath(rs::kFinal, rs::kTheta));
+  p.aspect_ratio = f.readReal(schemaPath(rs::kFinal, rs::kAspectRatio));
+  const std::vector<std::uint64_t> ids = f.read<std::uint64_t>(schemaPath(rs::kFinal, rs::kId));
   const std::size_t n = p.theta.size();
   p.x.resize(n);
   p.y.resize(n);
@@ -134,13 +137,14 @@ Packing packingFromRunFile(const std::string& path) {
     p.area[i] = analysis::rodArea(p.aspect_ratio[i]);
     index[ids[i]] = static_cast<int>(i);
   }
-  const auto a = f.read<std::uint64_t>("/final/contacts/a"), b = f.read<std::uint64_t>("/final/contacts/b");
-  const std::vector<double> point = f.readReal("/final/contacts/point"), force = f.readReal("/final/contacts/force");
-  const std::vector<double> overlap = f.readReal("/final/contacts/overlap");
+  const auto contacts = [](const char* name) { return schemaPath(rs::kFinalContacts, name); };
+  const auto a = f.read<std::uint64_t>(contacts(rs::kContactA)), b = f.read<std::uint64_t>(contacts(rs::kContactB));
+  const std::vector<double> point = f.readReal(contacts(rs::kContactPoint)), force = f.readReal(contacts(rs::kContactForce));
+  const std::vector<double> overlap = f.readReal(contacts(rs::kContactOverlap));
   // Cohesive scenes also list pairs detected just beyond d_c (docs/model.md); without force they
   // are not contacts.
-  const double range = f.attributeReal("/scene", "model.bond_number") > 0
-                           ? f.attributeReal("/scene", "model.cohesion_range")
+  const double range = f.attributeReal(rs::kScene, "model.bond_number") > 0
+                           ? f.attributeReal(rs::kScene, "model.cohesion_range")
                            : 0.0;
   const auto rod = [&](std::uint64_t id) {  // ids not among the rods are walls
     const auto it = index.find(id);
@@ -188,36 +192,36 @@ std::vector<double> reals(const std::vector<T>& v) {
 // that a later `--average stored` measures it again without simulating. It is written as soon as
 // it is computed (minutes of simulation), and re-analysing (any --average) leaves it alone; only a
 // new average replaces it.
-const std::string kStoredPacking = "/averaged_packing";
+const std::string kStoredPacking = rs::kAveragedPacking;
 
 void writeStoredPacking(h5::File& f, const Packing& p, const AveragingReport& r, const std::string& final_hash) {
   const std::string& g = kStoredPacking;
   f.createGroup(g);
-  f.setAttribute(g, "state_hash", final_hash);
+  f.setAttribute(g, rs::kStateHash, final_hash);
   const auto attr = [&](const char* name, double v) { f.setAttribute(g, name, v); };
-  attr("seconds", r.seconds);
-  attr("total_seconds", r.total_seconds);
-  attr("ke_start", r.ke_start);
-  attr("ke_end", r.ke_end);
-  attr("residual_median", r.residual_median);
-  attr("residual_p90", r.residual_p90);
-  attr("residual_start_median", r.residual_start_median);
-  attr("displacement_median", r.displacement_median);
-  f.setAttribute(g, "steps", static_cast<std::int64_t>(r.steps));
-  f.setAttribute(g, "windows", static_cast<std::int64_t>(r.windows));
-  f.write(g + "/x", p.x);
-  f.write(g + "/y", p.y);
-  f.write(g + "/theta", p.theta);
-  f.write(g + "/aspect_ratio", p.aspect_ratio);
-  f.write(g + "/contact_a", std::vector<std::int32_t>(p.a.begin(), p.a.end()));
-  f.write(g + "/contact_b", std::vector<std::int32_t>(p.b.begin(), p.b.end()));
+  attr(rs::kAverageSeconds, r.seconds);
+  attr(rs::kAverageTotalSeconds, r.total_seconds);
+  attr(rs::kAverageKeStart, r.ke_start);
+  attr(rs::kAverageKeEnd, r.ke_end);
+  attr(rs::kAverageResidualMedian, r.residual_median);
+  attr(rs::kAverageResidualP90, r.residual_p90);
+  attr(rs::kAverageResidualStartMedian, r.residual_start_median);
+  attr(rs::kAverageDisplacementMedian, r.displacement_median);
+  f.setAttribute(g, rs::kAverageSteps, static_cast<std::int64_t>(r.steps));
+  f.setAttribute(g, rs::kAverageWindows, static_cast<std::int64_t>(r.windows));
+  f.write(schemaPath(g, rs::kAveragedX), p.x);
+  f.write(schemaPath(g, rs::kAveragedY), p.y);
+  f.write(schemaPath(g, rs::kTheta), p.theta);
+  f.write(schemaPath(g, rs::kAspectRatio), p.aspect_ratio);
+  f.write(schemaPath(g, rs::kAveragedContactA), std::vector<std::int32_t>(p.a.begin(), p.a.end()));
+  f.write(schemaPath(g, rs::kAveragedContactB), std::vector<std::int32_t>(p.b.begin(), p.b.end()));
   std::vector<double> point, force;
   for (int c = 0; c < p.contactCount(); ++c) {
     point.insert(point.end(), {p.px[c], p.py[c]});
     force.insert(force.end(), {p.fx[c], p.fy[c]});
   }
-  f.write(g + "/contact_point", point, 2);
-  f.write(g + "/contact_force", force, 2);
+  f.write(schemaPath(g, rs::kAveragedContactPoint), point, 2);
+  f.write(schemaPath(g, rs::kAveragedContactForce), force, 2);
 }
 
 Packing readStoredPacking(const h5::File& f, const std::string& path, AveragingReport& r) {
@@ -225,30 +229,32 @@ Packing readStoredPacking(const h5::File& f, const std::string& path, AveragingR
   if (!f.exists(g))
     throw std::runtime_error("run file '" + path + "' has no stored averaged packing (" + g + "); "
                              "analyse it with --average auto first");
-  if (f.attributeText(g, "state_hash") != f.attributeText("/final", "state_hash"))
+  if (f.attributeText(g, rs::kStateHash) != f.attributeText(rs::kFinal, rs::kStateHash))
     throw std::runtime_error("the averaged packing stored in '" + path + "' belongs to another final state "
                              "(the run was continued); analyse it with --average auto");
-  r.seconds = f.attributeReal(g, "seconds");
-  r.total_seconds = f.attributeReal(g, "total_seconds");
-  r.ke_start = f.attributeReal(g, "ke_start");
-  r.ke_end = f.attributeReal(g, "ke_end");
-  r.residual_median = f.attributeReal(g, "residual_median");
+  r.seconds = f.attributeReal(g, rs::kAverageSeconds);
+  r.total_seconds = f.attributeReal(g, rs::kAverageTotalSeconds);
+  r.ke_start = f.attributeReal(g, rs::kAverageKeStart);
+  r.ke_end = f.attributeReal(g, rs::kAverageKeEnd);
+  r.residual_median = f.attributeReal(g, rs::kAverageResidualMedian);
   r.residual_p90 = f.attributeReal(g, "residual_p90");
-  r.residual_start_median = f.attributeReal(g, "residual_start_median");
-  r.displacement_median = f.attributeReal(g, "displacement_median");
-  r.steps = static_cast<std::uint64_t>(f.attributeInt(g, "steps"));
-  r.windows = static_cast<int>(f.attributeInt(g, "windows"));
+  r.residual_start_median = f.attributeReal(g, rs::kAverageResidualStartMedian);
+  r.displacement_median = f.attributeReal(g, rs::kAverageDisplacementMedian);
+  r.steps = static_cast<std::uint64_t>(f.attributeInt(g, rs::kAverageSteps));
+  r.windows = static_cast<int>(f.attributeInt(g, rs::kAverageWindows));
   Packing p;
   setSceneUnits(f, p);
-  p.x = f.readReal(g + "/x");
-  p.y = f.readReal(g + "/y");
-  p.theta = f.readReal(g + "/theta");
-  p.aspect_ratio = f.readReal(g + "/aspect_ratio");
+  p.x = f.readReal(schemaPath(g, rs::kAveragedX));
+  p.y = f.readReal(schemaPath(g, rs::kAveragedY));
+  p.theta = f.readReal(schemaPath(g, rs::kTheta));
+  p.aspect_ratio = f.readReal(schemaPath(g, rs::kAspectRatio));
   for (double d : p.aspect_ratio) p.area.push_back(analysis::rodArea(d));
-  const auto a = f.read<std::int32_t>(g + "/contact_a"), b = f.read<std::int32_t>(g + "/contact_b");
+  const auto a = f.read<std::int32_t>(schemaPath(g, rs::kAveragedContactA));
+  const auto b = f.read<std::int32_t>(schemaPath(g, rs::kAveragedContactB));
   p.a.assign(a.begin(), a.end());
   p.b.assign(b.begin(), b.end());
-  const std::vector<double> point = f.readReal(g + "/contact_point"), force = f.readReal(g + "/contact_force");
+  const std::vector<double> point = f.readReal(schemaPath(g, rs::kAveragedContactPoint));
+  const std::vector<double> force = f.readReal(schemaPath(g, rs::kAveragedContactForce));
   if (b.size() != a.size() || point.size() != 2 * a.size() || force.size() != 2 * a.size())
     throw std::runtime_error("the averaged packing stored in '" + path + "' is damaged (its contact datasets "
                              "differ in length); analyse the run with --average auto");
@@ -297,7 +303,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
     {
       const h5::File f(path, h5::File::ReadOnly);
       setSceneUnits(f, p);
-      final_hash = f.attributeText("/final", "state_hash");
+      final_hash = f.attributeText(rs::kFinal, rs::kStateHash);
     }
     analysis::validate(p);
     // Stored at once (minutes of simulation), before the analysis that may still fail.
@@ -307,8 +313,8 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
     RunFile::rewriteGroups(path, {kStoredPacking},
                            [&](h5::File& f) { writeStoredPacking(f, p, report, final_hash); },
                            [&](const h5::File& f) {
-                             if (f.length(kStoredPacking + "/x") != p.x.size() ||
-                                 f.length(kStoredPacking + "/contact_a") != p.a.size())
+                             if (f.length(schemaPath(kStoredPacking, rs::kAveragedX)) != p.x.size() ||
+                                 f.length(schemaPath(kStoredPacking, rs::kAveragedContactA)) != p.a.size())
                                throw std::runtime_error("the stored averaged packing did not read back whole");
                            });
   } else {
@@ -340,71 +346,71 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   std::int64_t seed = 0;
   {
     const h5::File f(path, h5::File::ReadOnly);
-    bond_number = f.attributeReal("/scene", "model.bond_number");
-    friction = f.attributeReal("/scene", "model.friction");
-    seed = f.attributeInt("/scene", "run.seed");
+    bond_number = f.attributeReal(rs::kScene, "model.bond_number");
+    friction = f.attributeReal(rs::kScene, "model.friction");
+    seed = f.attributeInt(rs::kScene, "run.seed");
   }
   const std::uint64_t bytes = 8 * (12 * std::uint64_t(p.rodCount()) + 64 * std::uint64_t(r.q.r.size())) + 262144;
   const auto write = [&](h5::File& f) {
-  f.createGroup("/analysis");
-  const auto attr = [&](const char* name, double v) { f.setAttribute("/analysis", name, v); };
-  attr("aspect_ratio", r.mean_aspect_ratio);
-  attr("bond_number", bond_number);
-  attr("friction", friction);
-  f.setAttribute("/analysis", "rods", static_cast<std::int64_t>(p.rodCount()));
-  f.setAttribute("/analysis", "seed", seed);
-  attr("y_max", r.y_max);
-  attr("box_width", p.box_width);
-  attr("bulk_fraction", r.bulk_fraction);
-  attr("bulk_x0", r.bulk.x0);
-  attr("bulk_y0", r.bulk.y0);
-  attr("bulk_x1", r.bulk.x1);
-  attr("bulk_y1", r.bulk.y1);
-  attr("stress_unit", analysis::stressUnit(p));
+  f.createGroup(rs::kAnalysis);
+  const auto attr = [&](const char* name, double v) { f.setAttribute(rs::kAnalysis, name, v); };
+  attr(rs::kAnalysisAspectRatio, r.mean_aspect_ratio);
+  attr(rs::kAnalysisBondNumber, bond_number);
+  attr(rs::kAnalysisFriction, friction);
+  f.setAttribute(rs::kAnalysis, rs::kAnalysisRods, static_cast<std::int64_t>(p.rodCount()));
+  f.setAttribute(rs::kAnalysis, rs::kAnalysisSeed, seed);
+  attr(rs::kAnalysisYMax, r.y_max);
+  attr(rs::kAnalysisBoxWidth, p.box_width);
+  attr(rs::kAnalysisBulkFraction, r.bulk_fraction);
+  attr(rs::kAnalysisBulkX0, r.bulk.x0);
+  attr(rs::kAnalysisBulkY0, r.bulk.y0);
+  attr(rs::kAnalysisBulkX1, r.bulk.x1);
+  attr(rs::kAnalysisBulkY1, r.bulk.y1);
+  attr(rs::kAnalysisStressUnit, analysis::stressUnit(p));
   // 0: the instantaneous /final state; otherwise the Hann-weighted window that was averaged.
-  attr("average_seconds", averaged ? report.seconds : 0.0);
+  attr(rs::kAnalysisAverageSeconds, averaged ? report.seconds : 0.0);
   if (averaged) {
-    f.setAttribute("/analysis", "average_steps", static_cast<std::int64_t>(report.steps));
-    f.setAttribute("/analysis", "average_windows", static_cast<std::int64_t>(report.windows));
-    attr("average_total_seconds", report.total_seconds);
-    attr("average_displacement_median", report.displacement_median);
-    attr("average_ke_start", report.ke_start);
-    attr("average_ke_end", report.ke_end);
-    attr("force_residual_median", report.residual_median);
-    attr("force_residual_instantaneous_median", report.residual_start_median);
-    attr("force_residual_p90", report.residual_p90);
+    f.setAttribute(rs::kAnalysis, rs::kAnalysisAverageSteps, static_cast<std::int64_t>(report.steps));
+    f.setAttribute(rs::kAnalysis, rs::kAnalysisAverageWindows, static_cast<std::int64_t>(report.windows));
+    attr(rs::kAnalysisAverageTotalSeconds, report.total_seconds);
+    attr(rs::kAnalysisAverageDisplacementMedian, report.displacement_median);
+    attr(rs::kAnalysisAverageKeStart, report.ke_start);
+    attr(rs::kAnalysisAverageKeEnd, report.ke_end);
+    attr(rs::kAnalysisForceResidualMedian, report.residual_median);
+    attr(rs::kAnalysisForceResidualInstantaneousMedian, report.residual_start_median);
+    attr(rs::kAnalysisForceResidualP90, report.residual_p90);
   }
   const auto fitAttributes = [&](const std::string& prefix, const analysis::JanssenFit& fit) {
-    attr((prefix + "sigma_m").c_str(), fit.sigma_m);
-    attr((prefix + "sigma_m_error").c_str(), fit.sigma_m_error);
-    attr((prefix + "h_s").c_str(), fit.h_s);
-    attr((prefix + "h_s_error").c_str(), fit.h_s_error);
-    f.setAttribute("/analysis", prefix + "converged", static_cast<std::int64_t>(fit.converged));
-    f.setAttribute("/analysis", prefix + "points", static_cast<std::int64_t>(fit.points));
+    attr((prefix + rs::kFitSigmaM).c_str(), fit.sigma_m);
+    attr((prefix + rs::kFitSigmaMError).c_str(), fit.sigma_m_error);
+    attr((prefix + rs::kFitHS).c_str(), fit.h_s);
+    attr((prefix + rs::kFitHSError).c_str(), fit.h_s_error);
+    f.setAttribute(rs::kAnalysis, prefix + rs::kFitConverged, static_cast<std::int64_t>(fit.converged));
+    f.setAttribute(rs::kAnalysis, prefix + rs::kFitPoints, static_cast<std::int64_t>(fit.points));
   };
-  fitAttributes("janssen_", r.janssen);
-  fitAttributes("janssen_load_", r.janssen_load);
-  f.write("/analysis/density/height", r.density.y_centre);
-  f.write("/analysis/density/fraction", r.density.fraction);
-  f.write("/analysis/orientation/theta", r.orientation.centre);
-  f.write("/analysis/orientation/density", r.orientation.density);
-  f.write("/analysis/correlation/r", r.q.r);
-  f.write("/analysis/correlation/q", r.q.q);
-  f.write("/analysis/correlation/pairs", reals(r.q.pairs));
-  f.write("/analysis/principal/phi", r.principal_direction.centre);
-  f.write("/analysis/principal/density", r.principal_direction.density);
-  f.write("/analysis/pressure/depth", r.pressure.depth);
-  f.write("/analysis/pressure/pressure", r.pressure.pressure);
-  f.write("/analysis/pressure/rods", reals(r.pressure.rods));
-  f.write("/analysis/pressure/field", field_at_profile);
-  f.write("/analysis/load/depth", r.load.depth);
-  f.write("/analysis/load/vertical_stress", r.load.vertical_stress);
-  f.write("/analysis/load/weight", r.load.weight);
-  f.write("/analysis/load/wall_support", r.load.wall_support);
-  f.write("/analysis/load/rods_above", reals(r.load.rods_above));
-  f.write("/analysis/wall/depth", r.load.band_depth);
-  f.write("/analysis/wall/normal_stress", r.load.wall_normal_stress);
-  f.write("/analysis/wall/shear_stress", r.load.wall_shear_stress);
+  fitAttributes(rs::kJanssenPrefix, r.janssen);
+  fitAttributes(rs::kJanssenLoadPrefix, r.janssen_load);
+  f.write(schemaPath(rs::kAnalysis, rs::kDensityHeight), r.density.y_centre);
+  f.write(schemaPath(rs::kAnalysis, rs::kDensityFraction), r.density.fraction);
+  f.write(schemaPath(rs::kAnalysis, rs::kOrientationTheta), r.orientation.centre);
+  f.write(schemaPath(rs::kAnalysis, rs::kOrientationDensity), r.orientation.density);
+  f.write(schemaPath(rs::kAnalysis, rs::kCorrelationR), r.q.r);
+  f.write(schemaPath(rs::kAnalysis, rs::kCorrelationQ), r.q.q);
+  f.write(schemaPath(rs::kAnalysis, rs::kCorrelationPairs), reals(r.q.pairs));
+  f.write(schemaPath(rs::kAnalysis, rs::kPrincipalPhi), r.principal_direction.centre);
+  f.write(schemaPath(rs::kAnalysis, rs::kPrincipalDensity), r.principal_direction.density);
+  f.write(schemaPath(rs::kAnalysis, rs::kPressureDepth), r.pressure.depth);
+  f.write(schemaPath(rs::kAnalysis, rs::kPressurePressure), r.pressure.pressure);
+  f.write(schemaPath(rs::kAnalysis, rs::kPressureRods), reals(r.pressure.rods));
+  f.write(schemaPath(rs::kAnalysis, rs::kPressureField), field_at_profile);
+  f.write(schemaPath(rs::kAnalysis, rs::kLoadDepth), r.load.depth);
+  f.write(schemaPath(rs::kAnalysis, rs::kLoadVerticalStress), r.load.vertical_stress);
+  f.write(schemaPath(rs::kAnalysis, rs::kLoadWeight), r.load.weight);
+  f.write(schemaPath(rs::kAnalysis, rs::kLoadWallSupport), r.load.wall_support);
+  f.write(schemaPath(rs::kAnalysis, rs::kLoadRodsAbove), reals(r.load.rods_above));
+  f.write(schemaPath(rs::kAnalysis, rs::kWallDepth), r.load.band_depth);
+  f.write(schemaPath(rs::kAnalysis, rs::kWallNormalStress), r.load.wall_normal_stress);
+  f.write(schemaPath(rs::kAnalysis, rs::kWallShearStress), r.load.wall_shear_stress);
   std::vector<double> sigma, major, minor, phi;
   for (std::size_t i = 0; i < r.particle_stress.sigma.size(); ++i) {
     const analysis::Tensor2& t = r.particle_stress.sigma[i];
@@ -413,17 +419,17 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
     minor.push_back(r.particle_stress.principal[i].minor);
     phi.push_back(r.particle_stress.principal[i].phi);
   }
-  f.write("/analysis/particle_stress/sigma", sigma, 4);
-  f.write("/analysis/particle_stress/major", major);
-  f.write("/analysis/particle_stress/minor", minor);
-  f.write("/analysis/particle_stress/phi", phi);
+  f.write(schemaPath(rs::kAnalysis, rs::kParticleStressSigma), sigma, 4);
+  f.write(schemaPath(rs::kAnalysis, rs::kParticleStressMajor), major);
+  f.write(schemaPath(rs::kAnalysis, rs::kParticleStressMinor), minor);
+  f.write(schemaPath(rs::kAnalysis, rs::kParticleStressPhi), phi);
   };
   // The previous analysis (or none) stays until this one is complete and checked.
   requireRoomToRewrite(path, bytes);
   throwIfStopRequested("before writing /analysis");
-  RunFile::rewriteGroups(path, {"/analysis"}, write, [&](const h5::File& f) {
-    if (f.attributeInt("/analysis", "rods") != p.rodCount() ||
-        f.length("/analysis/particle_stress/phi") != r.particle_stress.sigma.size())
+  RunFile::rewriteGroups(path, {rs::kAnalysis}, write, [&](const h5::File& f) {
+    if (f.attributeInt(rs::kAnalysis, rs::kAnalysisRods) != p.rodCount() ||
+        f.length(schemaPath(rs::kAnalysis, rs::kParticleStressPhi)) != r.particle_stress.sigma.size())
       throw std::runtime_error("the new /analysis did not read back whole");
   });
 

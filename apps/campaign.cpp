@@ -27,11 +27,14 @@
 #include "hdf5_file.hpp"
 #include "run_file.hpp"
 #include "run_lock.hpp"
+#include "run_schema.hpp"
 #include "run_status.hpp"
 #include "scene_config.hpp"
 #include "toml_parse.hpp"
 
 namespace rods {
+
+namespace rs = run_schema;
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -337,7 +340,7 @@ bool hasGroup(const std::string& file, const std::string& group) {
 void checkSameScene(const std::string& run_file, const SceneConfig& planned, const std::string& name) {
   std::string stored;
   try {
-    stored = h5::File(run_file, h5::File::ReadOnly).attributeText("/", "scene_toml");
+    stored = h5::File(run_file, h5::File::ReadOnly).attributeText(rs::kRoot, rs::kSceneToml);
   } catch (const std::exception&) {
     return;  // unreadable: resume repairs or replaces it
   }
@@ -366,8 +369,8 @@ PlannedRun planRun(const Campaign& c, double d, double bo, std::int64_t seed, co
   const std::string run_file = r.dir + "/run.h5";
   const SceneConfig scene = runScene(c, d, bo, seed);
   if (fs::exists(run_file)) checkSameScene(run_file, scene, r.name);
-  if (hasGroup(run_file, "/final"))
-    r.state = hasGroup(run_file, "/analysis") ? RunState::Done : RunState::Analyze;
+  if (hasGroup(run_file, rs::kFinal))
+    r.state = hasGroup(run_file, rs::kAnalysis) ? RunState::Done : RunState::Analyze;
   else
     r.state = CheckpointFolder(r.dir).newestFirst().empty() ? RunState::New : RunState::Resume;
 
@@ -387,7 +390,7 @@ PlannedRun planRun(const Campaign& c, double d, double bo, std::int64_t seed, co
   std::string average = c.average;
   if (reanalyze && r.state == RunState::Done) {
     r.state = RunState::Analyze;
-    if (c.average != "0" && hasGroup(run_file, "/averaged_packing")) average = "stored";
+    if (c.average != "0" && hasGroup(run_file, rs::kAveragedPacking)) average = "stored";
   }
   if (r.state != RunState::Done) r.analyze = {rods, "analyze", run_file, "--average", average, "--threads", threads};
   return r;
@@ -572,32 +575,32 @@ struct RunResult {
 
 RunResult readResult(const PlannedRun& r) {
   const h5::File f(r.dir + "/run.h5", h5::File::ReadOnly);
-  const auto a = [&](const char* k) { return f.attributeReal("/analysis", k); };
+  const auto a = [&](const std::string& k) { return f.attributeReal(rs::kAnalysis, k); };
   RunResult x;
   x.name = r.name;
   x.grid_d = r.aspect_ratio;
   x.grid_bo = r.bond_number;
-  x.d = a("aspect_ratio");
-  x.bo = a("bond_number");
-  x.seed = f.attributeInt("/analysis", "seed");
-  x.rods = f.attributeInt("/analysis", "rods");
-  x.bulk = a("bulk_fraction");
-  x.sigma_m = a("janssen_sigma_m");
-  x.sigma_m_err = a("janssen_sigma_m_error");
-  x.h_s = a("janssen_h_s");
-  x.h_s_err = a("janssen_h_s_error");
-  x.converged = f.attributeInt("/analysis", "janssen_converged") != 0;
-  try { x.wall = f.attributeReal("/final", "wall_seconds"); } catch (const std::exception&) {}
+  x.d = a(rs::kAnalysisAspectRatio);
+  x.bo = a(rs::kAnalysisBondNumber);
+  x.seed = f.attributeInt(rs::kAnalysis, rs::kAnalysisSeed);
+  x.rods = f.attributeInt(rs::kAnalysis, rs::kAnalysisRods);
+  x.bulk = a(rs::kAnalysisBulkFraction);
+  x.sigma_m = a(std::string(rs::kJanssenPrefix) + rs::kFitSigmaM);
+  x.sigma_m_err = a(std::string(rs::kJanssenPrefix) + rs::kFitSigmaMError);
+  x.h_s = a(std::string(rs::kJanssenPrefix) + rs::kFitHS);
+  x.h_s_err = a(std::string(rs::kJanssenPrefix) + rs::kFitHSError);
+  x.converged = f.attributeInt(rs::kAnalysis, std::string(rs::kJanssenPrefix) + rs::kFitConverged) != 0;
+  try { x.wall = f.attributeReal(rs::kFinal, rs::kWallSeconds); } catch (const std::exception&) {}
   x.settled = readSettlement(f).settled;
   try {  // absent in analyses written before rods 0.5.0
-    x.load_sigma_m = a("janssen_load_sigma_m");
-    x.load_h_s = a("janssen_load_h_s");
-    x.load_h_s_err = a("janssen_load_h_s_error");
-    x.load_converged = f.attributeInt("/analysis", "janssen_load_converged") != 0;
+    x.load_sigma_m = a(std::string(rs::kJanssenLoadPrefix) + rs::kFitSigmaM);
+    x.load_h_s = a(std::string(rs::kJanssenLoadPrefix) + rs::kFitHS);
+    x.load_h_s_err = a(std::string(rs::kJanssenLoadPrefix) + rs::kFitHSError);
+    x.load_converged = f.attributeInt(rs::kAnalysis, std::string(rs::kJanssenLoadPrefix) + rs::kFitConverged) != 0;
   } catch (const std::exception&) {}
   try {  // absent in analyses written before rods 0.4.0
-    x.average_seconds = a("average_seconds");
-    if (x.average_seconds > 0) x.residual = a("force_residual_median");
+    x.average_seconds = a(rs::kAnalysisAverageSeconds);
+    if (x.average_seconds > 0) x.residual = a(rs::kAnalysisForceResidualMedian);
   } catch (const std::exception&) {}
   return x;
 }
@@ -770,7 +773,7 @@ std::size_t writeSummary(const Campaign& c, const std::vector<PlannedRun>& plan,
   std::vector<RunResult> rows;
   std::vector<std::string> run_files;
   for (const PlannedRun& r : plan) {
-    if (!hasGroup(r.dir + "/run.h5", "/analysis")) continue;
+    if (!hasGroup(r.dir + "/run.h5", rs::kAnalysis)) continue;
     try {
       rows.push_back(readResult(r));
       run_files.push_back(r.dir + "/run.h5");

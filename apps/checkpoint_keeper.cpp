@@ -8,7 +8,11 @@ namespace rods {
 
 CheckpointKeeper::CheckpointKeeper(const std::string& run_dir, RunFile& out, std::string scene_toml, int keep,
                                    CheckpointHooks hooks)
-    : folder_(run_dir, std::move(hooks)), out_(out), run_dir_(run_dir), scene_toml_(std::move(scene_toml)), keep_(keep) {}
+    : folder_(run_dir, std::move(hooks)),
+      out_(out),
+      run_dir_(run_dir),
+      scene_toml_(std::move(scene_toml)),
+      keep_(keep) {}
 
 void CheckpointKeeper::started(const World& w, const RunProgress& pr, bool) {
   good_world_ = w;

@@ -24,6 +24,7 @@
 #include "run_file.hpp"
 #include "run_file_recorder.hpp"
 #include "run_lock.hpp"
+#include "run_schema.hpp"
 #include "state_hash.hpp"
 #include "stop_signals.hpp"
 #include "xdmf_writer.hpp"
@@ -267,10 +268,10 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
   Settlement final_settlement;
   try {
     const h5::File f(run_path, h5::File::ReadOnly);
-    run_id = f.attributeText("/", "run_id");
-    run_version = f.attributeText("/", "version");
-    if (f.exists("/final")) {
-      final_hash = f.attributeText("/final", "state_hash");
+    run_id = f.attributeText(run_schema::kRoot, run_schema::kRunId);
+    run_version = f.attributeText(run_schema::kRoot, run_schema::kVersion);
+    if (f.exists(run_schema::kFinal)) {
+      final_hash = f.attributeText(run_schema::kFinal, run_schema::kStateHash);
       final_settlement = readSettlement(f);
     }
   } catch (const std::exception& e) {

@@ -142,7 +142,9 @@ double DepositionSpec::fallTime() const { return std::sqrt(2.0 * insertionHeight
 
 double DepositionSpec::landingDeadline() const { return 2.0 * fallTime() + 1.0; }
 
-double DepositionSpec::feedStallTime() const { return stop.feed_stall_time > 0 ? stop.feed_stall_time : landingDeadline(); }
+double DepositionSpec::feedStallTime() const {
+  return stop.feed_stall_time > 0 ? stop.feed_stall_time : landingDeadline();
+}
 
 TimeStepAdvice DepositionSpec::timeStepAdvice() const {
   const Shape rod = makeRod(aspect_ratio);

@@ -58,7 +58,8 @@ Settlement StopRule::settlementOf(const RunProgress& pr, const World& w) const {
   st.rods_in_flight = rodsInFlightAtEnd(w);  // a rod between micro-bounces is not in flight
   st.ke_decades = keDecades(pr);
   st.ke_orders = ke_orders;
-  st.settled = pr.landed_time >= 0 && st.rods_in_flight == 0 && (keRuleMet(pr) || st.ke_decades >= 0.5 * st.ke_orders);
+  st.settled = pr.landed_time >= 0 && st.rods_in_flight == 0 &&
+               (keRuleMet(pr) || st.ke_decades >= 0.5 * st.ke_orders);
   return st;
 }
 
