@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "averaged_packing.hpp"
+#include "scene_config.hpp"
 
 namespace rods {
 
@@ -29,6 +30,14 @@ struct Campaign {
 // is checked as `rods deposit` would check it.
 Campaign parseCampaign(const std::string& toml_text, const std::string& source_name);
 Campaign loadCampaign(const std::string& path);
+
+// A grid point: the --set values of its `rods deposit`, its scene (built exactly as that command
+// line builds it) and its folder name d<d>_bo<Bo>_seed<s>.
+std::vector<std::string> gridSets(double d, double bo, std::int64_t seed);
+SceneConfig runScene(const Campaign& c, double d, double bo, std::int64_t seed);
+std::string runName(double d, double bo, std::int64_t seed);
+// Short form of a grid value: 2, 2.5, 0, 500, 1e3, 2.5e4 (folder names, the summary).
+std::string compactNumber(double x);
 
 // What a run folder holds now, hence what the campaign does with it.
 enum class RunState {

@@ -80,6 +80,16 @@ RunFile::RunFile(const std::string& path, const SceneConfig& scene) : file_(path
   file_.flush();
 }
 
+bool runFileHasGroup(const std::string& path, const std::string& group) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return false;
+  try {
+    return h5::File(path, h5::File::ReadOnly).exists(group);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 std::string unusedName(const std::string& base) {
   std::error_code ec;
   if (!std::filesystem::exists(base, ec)) return base;

@@ -40,6 +40,9 @@ struct RunFileUnreadable : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Whether the file at `path` has that group; a missing or damaged file (a killed run) has none.
+bool runFileHasGroup(const std::string& path, const std::string& group);
+
 // `base` if no file has that name, else the first free `base.2`, `base.3`, ...
 std::string unusedName(const std::string& base);
 
