@@ -269,26 +269,10 @@ Packing readStoredPacking(const h5::File& f, const std::string& path, AveragingR
   return p;
 }
 
-}  // namespace
-
-AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisOptions& options,
-                              const AveragingRequest& averaging) {
-  const std::string folder = parentFolder(path);
-  const RunLock lock(folder, "analyze");
-  std::string not_settled;
-  {
-    std::unique_ptr<h5::File> f;
-    try {
-      f = std::make_unique<h5::File>(path, h5::File::ReadOnly);
-    } catch (const std::exception& e) {
-      throw ConfigError(std::string(e.what()) + "; rods analyze takes a run file (RUN/run.h5) or a run folder");
-    }
-    requireFinal(*f, path);
-    if (const Settlement st = readSettlement(*f); !st.settled) not_settled = st.describe();
-  }
-  AveragingReport report;
+// The packing to measure: the stored average, a new average of the final state (stored at once),
+// or the final state as it is.
+Packing packingToAnalyse(const std::string& path, const AveragingRequest& averaging, AveragingReport& report) {
   Packing p;
-  const bool averaged = averaging.stored || averaging.seconds > 0;
   if (averaging.stored) {
     const h5::File f(path, h5::File::ReadOnly);
     requireFinal(f, path);
@@ -320,10 +304,12 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   } else {
     p = packingFromRunFile(path);
   }
-  const analysis::AnalysisResult r = analysis::analyzePacking(p, options);
+  return p;
+}
 
-  // The coarse-grained field's pressure averaged per RVE row, beside the RVE pressure.
-  // (NaN when the field was not computed.)
+// The coarse-grained field's pressure at the pressure profile's depths (NaN when not computed).
+std::vector<double> fieldAtProfile(const analysis::AnalysisResult& r, const Packing& p) {
+  // Averaged per RVE row, beside the RVE pressure.
   std::vector<double> field_row(r.rve.ny, r.field.sigma.empty() ? NAN : 0.0);
   if (!r.field.sigma.empty()) {
     for (int iy = 0; iy < r.rve.ny; ++iy)
@@ -341,24 +327,31 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
       if (std::abs(r.rve.depth(iy) / p.box_width - x) < std::abs(r.rve.depth(best) / p.box_width - x)) best = iy;
     field_at_profile.push_back(field_row.empty() ? NAN : field_row[best]);  // no RVE rows: NaN
   }
+  return field_at_profile;
+}
 
+// The scene keys /analysis repeats.
+struct AnalysedScene {
   double bond_number = 0, friction = 0;
   std::int64_t seed = 0;
-  {
-    const h5::File f(path, h5::File::ReadOnly);
-    bond_number = f.attributeReal(rs::kScene, "model.bond_number");
-    friction = f.attributeReal(rs::kScene, "model.friction");
-    seed = f.attributeInt(rs::kScene, "run.seed");
-  }
-  const std::uint64_t bytes = 8 * (12 * std::uint64_t(p.rodCount()) + 64 * std::uint64_t(r.q.r.size())) + 262144;
-  const auto write = [&](h5::File& f) {
+};
+
+AnalysedScene analysedScene(const std::string& path) {
+  const h5::File f(path, h5::File::ReadOnly);
+  return {f.attributeReal(rs::kScene, "model.bond_number"), f.attributeReal(rs::kScene, "model.friction"),
+          f.attributeInt(rs::kScene, "run.seed")};
+}
+
+// The /analysis group (docs/output.md) of one analysis.
+void writeAnalysisGroup(h5::File& f, const analysis::AnalysisResult& r, const Packing& p, const AnalysedScene& scene,
+                        bool averaged, const AveragingReport& report, const std::vector<double>& field_at_profile) {
   f.createGroup(rs::kAnalysis);
   const auto attr = [&](const char* name, double v) { f.setAttribute(rs::kAnalysis, name, v); };
   attr(rs::kAnalysisAspectRatio, r.mean_aspect_ratio);
-  attr(rs::kAnalysisBondNumber, bond_number);
-  attr(rs::kAnalysisFriction, friction);
+  attr(rs::kAnalysisBondNumber, scene.bond_number);
+  attr(rs::kAnalysisFriction, scene.friction);
   f.setAttribute(rs::kAnalysis, rs::kAnalysisRods, static_cast<std::int64_t>(p.rodCount()));
-  f.setAttribute(rs::kAnalysis, rs::kAnalysisSeed, seed);
+  f.setAttribute(rs::kAnalysis, rs::kAnalysisSeed, scene.seed);
   attr(rs::kAnalysisYMax, r.y_max);
   attr(rs::kAnalysisBoxWidth, p.box_width);
   attr(rs::kAnalysisBulkFraction, r.bulk_fraction);
@@ -423,7 +416,58 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   f.write(schemaPath(rs::kAnalysis, rs::kParticleStressMajor), major);
   f.write(schemaPath(rs::kAnalysis, rs::kParticleStressMinor), minor);
   f.write(schemaPath(rs::kAnalysis, rs::kParticleStressPhi), phi);
-  };
+}
+
+// The analysis as CSV files in `dir` (docs/output.md).
+void writeAnalysisCsvs(const std::string& dir, const analysis::AnalysisResult& r, const AnalyzeSummary& s,
+                       const AveragingReport& report, const std::vector<double>& field_at_profile) {
+  writeCsv(dir + "/density.csv", {"height_over_ymax", "area_fraction"}, {r.density.y_centre, r.density.fraction});
+  writeCsv(dir + "/orientation.csv", {"theta", "f"}, {r.orientation.centre, r.orientation.density});
+  writeCsv(dir + "/correlation.csv", {"r", "Q", "pairs"}, {r.q.r, r.q.q, reals(r.q.pairs)});
+  writeCsv(dir + "/principal.csv", {"phi", "P"}, {r.principal_direction.centre, r.principal_direction.density});
+  writeCsv(dir + "/pressure.csv", {"depth_over_W", "pressure_rve", "rods", "pressure_field"},
+           {r.pressure.depth, r.pressure.pressure, reals(r.pressure.rods), field_at_profile});
+  writeCsv(dir + "/load.csv", {"depth_over_W", "vertical_stress", "weight", "wall_support", "rods_above"},
+           {r.load.depth, r.load.vertical_stress, r.load.weight, r.load.wall_support, reals(r.load.rods_above)});
+  writeCsv(dir + "/wall.csv", {"depth_over_W", "wall_normal_stress", "wall_shear_stress"},
+           {r.load.band_depth, r.load.wall_normal_stress, r.load.wall_shear_stress});
+  writeCsv(dir + "/summary.csv",
+           {"aspect_ratio", "bond_number", "rods", "bulk_fraction", "sigma_m", "sigma_m_error", "h_s_over_W",
+            "h_s_error", "janssen_converged", "load_sigma_m", "load_sigma_m_error", "load_h_s_over_W",
+            "load_h_s_error", "load_janssen_converged", "average_seconds", "force_residual_median"},
+           {{s.aspect_ratio}, {s.bond_number}, {double(s.rods)}, {s.bulk_fraction}, {r.janssen.sigma_m},
+            {r.janssen.sigma_m_error}, {r.janssen.h_s}, {r.janssen.h_s_error}, {double(r.janssen.converged)},
+            {r.janssen_load.sigma_m}, {r.janssen_load.sigma_m_error}, {r.janssen_load.h_s},
+            {r.janssen_load.h_s_error}, {double(r.janssen_load.converged)},
+            {s.averaged ? report.seconds : 0.0}, {s.averaged ? report.residual_median : NAN}});
+}
+
+}  // namespace
+
+AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisOptions& options,
+                              const AveragingRequest& averaging) {
+  const std::string folder = parentFolder(path);
+  const RunLock lock(folder, "analyze");
+  std::string not_settled;
+  {
+    std::unique_ptr<h5::File> f;
+    try {
+      f = std::make_unique<h5::File>(path, h5::File::ReadOnly);
+    } catch (const std::exception& e) {
+      throw ConfigError(std::string(e.what()) + "; rods analyze takes a run file (RUN/run.h5) or a run folder");
+    }
+    requireFinal(*f, path);
+    if (const Settlement st = readSettlement(*f); !st.settled) not_settled = st.describe();
+  }
+  AveragingReport report;
+  const bool averaged = averaging.stored || averaging.seconds > 0;
+  const Packing p = packingToAnalyse(path, averaging, report);
+
+  const analysis::AnalysisResult r = analysis::analyzePacking(p, options);
+  const std::vector<double> field_at_profile = fieldAtProfile(r, p);
+  const AnalysedScene scene = analysedScene(path);
+  const std::uint64_t bytes = 8 * (12 * std::uint64_t(p.rodCount()) + 64 * std::uint64_t(r.q.r.size())) + 262144;
+  const auto write = [&](h5::File& f) { writeAnalysisGroup(f, r, p, scene, averaged, report, field_at_profile); };
   // The previous analysis (or none) stays until this one is complete and checked.
   requireRoomToRewrite(path, bytes);
   throwIfStopRequested("before writing /analysis");
@@ -435,7 +479,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
 
   AnalyzeSummary s;
   s.aspect_ratio = r.mean_aspect_ratio;
-  s.bond_number = bond_number;
+  s.bond_number = scene.bond_number;
   s.rods = p.rodCount();
   s.bulk_fraction = r.bulk_fraction;
   s.janssen = r.janssen;
@@ -445,25 +489,7 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
   s.not_settled = not_settled;
   s.csv_dir = (std::filesystem::path(path).parent_path() / "analysis").string();
   std::filesystem::create_directories(s.csv_dir);
-  writeCsv(s.csv_dir + "/density.csv", {"height_over_ymax", "area_fraction"}, {r.density.y_centre, r.density.fraction});
-  writeCsv(s.csv_dir + "/orientation.csv", {"theta", "f"}, {r.orientation.centre, r.orientation.density});
-  writeCsv(s.csv_dir + "/correlation.csv", {"r", "Q", "pairs"}, {r.q.r, r.q.q, reals(r.q.pairs)});
-  writeCsv(s.csv_dir + "/principal.csv", {"phi", "P"}, {r.principal_direction.centre, r.principal_direction.density});
-  writeCsv(s.csv_dir + "/pressure.csv", {"depth_over_W", "pressure_rve", "rods", "pressure_field"},
-           {r.pressure.depth, r.pressure.pressure, reals(r.pressure.rods), field_at_profile});
-  writeCsv(s.csv_dir + "/load.csv", {"depth_over_W", "vertical_stress", "weight", "wall_support", "rods_above"},
-           {r.load.depth, r.load.vertical_stress, r.load.weight, r.load.wall_support, reals(r.load.rods_above)});
-  writeCsv(s.csv_dir + "/wall.csv", {"depth_over_W", "wall_normal_stress", "wall_shear_stress"},
-           {r.load.band_depth, r.load.wall_normal_stress, r.load.wall_shear_stress});
-  writeCsv(s.csv_dir + "/summary.csv",
-           {"aspect_ratio", "bond_number", "rods", "bulk_fraction", "sigma_m", "sigma_m_error", "h_s_over_W",
-            "h_s_error", "janssen_converged", "load_sigma_m", "load_sigma_m_error", "load_h_s_over_W",
-            "load_h_s_error", "load_janssen_converged", "average_seconds", "force_residual_median"},
-           {{s.aspect_ratio}, {s.bond_number}, {double(s.rods)}, {s.bulk_fraction}, {r.janssen.sigma_m},
-            {r.janssen.sigma_m_error}, {r.janssen.h_s}, {r.janssen.h_s_error}, {double(r.janssen.converged)},
-            {r.janssen_load.sigma_m}, {r.janssen_load.sigma_m_error}, {r.janssen_load.h_s},
-            {r.janssen_load.h_s_error}, {double(r.janssen_load.converged)},
-            {s.averaged ? report.seconds : 0.0}, {s.averaged ? report.residual_median : NAN}});
+  writeAnalysisCsvs(s.csv_dir, r, s, report, field_at_profile);
   return s;
 }
 

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <optional>
 #include <random>
 
 #include "checkpoint.hpp"
@@ -244,136 +243,164 @@ DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions
   return continueRun(s, out, opt, true);
 }
 
-DepositionResult resumeDeposition(const std::string& path, const std::vector<std::string>& sets,
-                                  const DepositionOptions& opt) {
+namespace {
+
+// The run folder of `path`: the folder itself, or RUN_DIR of RUN_DIR/checkpoints/FILE.
+std::string runDirOf(const std::string& path) {
   namespace fs = std::filesystem;
-  std::string run_dir;
-  if (fs::is_directory(path)) {
-    run_dir = path;
-  } else if (fs::is_regular_file(path)) {
-    run_dir = fs::path(path).parent_path().parent_path().string();  // RUN_DIR/checkpoints/FILE
-    if (run_dir.empty()) run_dir = ".";
-  } else {
+  if (fs::is_directory(path)) return path;
+  if (!fs::is_regular_file(path))
     throw ConfigError("resume: '" + path + "' is neither a run folder nor a checkpoint file");
-  }
-  const RunLock lock(run_dir, "resume");  // before reading anything: a live run may be writing
-  std::vector<std::string> candidates = {path};
-  if (fs::is_directory(path)) {
-    candidates = CheckpointFolder(run_dir).newestFirst();
-    if (candidates.empty())
-      throw ConfigError("resume: '" + path + "' holds no checkpoints (looked for " + path + "/checkpoints/step_*.h5)");
-  }
-  const std::string run_path = run_dir + "/run.h5";
-  std::string run_id, run_problem, run_version, final_hash;
+  const std::string dir = fs::path(path).parent_path().parent_path().string();
+  return dir.empty() ? "." : dir;
+}
+
+// What the run file of a resumed run says about it (`problem`: why it cannot be read).
+struct StoredRun {
+  std::string path, id, version, final_hash, problem;
   Settlement final_settlement;
+};
+
+StoredRun readStoredRun(const std::string& run_path) {
+  StoredRun run;
+  run.path = run_path;
   try {
     const h5::File f(run_path, h5::File::ReadOnly);
-    run_id = f.attributeText(run_schema::kRoot, run_schema::kRunId);
-    run_version = f.attributeText(run_schema::kRoot, run_schema::kVersion);
+    run.id = f.attributeText(run_schema::kRoot, run_schema::kRunId);
+    run.version = f.attributeText(run_schema::kRoot, run_schema::kVersion);
     if (f.exists(run_schema::kFinal)) {
-      final_hash = f.attributeText(run_schema::kFinal, run_schema::kStateHash);
-      final_settlement = readSettlement(f);
+      run.final_hash = f.attributeText(run_schema::kFinal, run_schema::kStateHash);
+      run.final_settlement = readSettlement(f);
     }
   } catch (const std::exception& e) {
-    run_problem = e.what();
+    run.problem = e.what();
   }
-  if (!run_version.empty() && run_version != kRodsVersion)
+  if (!run.version.empty() && run.version != kRodsVersion)
     std::fprintf(stderr,
                  "rods: warning: %s was started by rods %s and is continued by rods %s; where their physics "
                  "differs (docs/model.md), the continuation is not what either version alone would give\n",
-                 run_path.c_str(), run_version.c_str(), kRodsVersion);
+                 run_path.c_str(), run.version.c_str(), kRodsVersion);
+  return run;
+}
 
-  std::optional<Checkpoint> ck;
-  std::string used;
+// The first readable checkpoint of `candidates` (newest first) that belongs to the run; its path
+// in `used`. Bad ones are reported and skipped.
+Checkpoint newestUsableCheckpoint(const std::vector<std::string>& candidates, const StoredRun& run,
+                                  const std::string& path, std::string& used) {
   std::vector<std::string> problems;
   for (const std::string& c : candidates) {
     try {
       Checkpoint k = readCheckpoint(c);
-      if (!run_id.empty() && k.progress.run_id != run_id)
+      if (!run.id.empty() && k.progress.run_id != run.id)
         throw CheckpointError("checkpoint '" + c + "': belongs to another run (run id " + k.progress.run_id +
-                              ", " + run_path + " has " + run_id + ")");
-      ck = std::move(k);
+                              ", " + run.path + " has " + run.id + ")");
       used = c;
-      break;
+      return k;
     } catch (const CheckpointError& e) {
       problems.push_back(e.what());
       std::fprintf(stderr, "rods: warning: %s; trying an older checkpoint\n", e.what());
     }
   }
-  if (!ck) throw CheckpointError("resume: no usable checkpoint for '" + path + "':\n  " + joined(problems, "\n  "));
+  throw CheckpointError("resume: no usable checkpoint for '" + path + "':\n  " + joined(problems, "\n  "));
+}
 
-  const SceneConfig stored = SceneConfig::fromString(ck->scene_toml, used + " (its stored scene)");
+// The checkpoint's scene with `sets` applied; only output, stop and checkpoint keys may change,
+// and the step limit not below the step reached.
+SceneConfig resumedScene(const Checkpoint& ck, const std::string& used, const std::vector<std::string>& sets) {
+  const SceneConfig stored = SceneConfig::fromString(ck.scene_toml, used + " (its stored scene)");
   SceneConfig scene = stored;
   for (const std::string& a : sets) scene.set(a);
   const std::vector<std::string> diff = fixedKeyDifferences(stored, scene);
   if (!diff.empty())
     throw ConfigError("resume: physics settings cannot change on resume (only output.*, stop.*, checkpoint.* and "
                       "run.threads may): " + joined(diff, "; "));
-  const DepositionSpec spec = DepositionSpec::from(scene);
-  const std::uint64_t max_steps = spec.stop.max_steps;
-  if (max_steps > 0 && max_steps < ck->world.step)
+  const auto max_steps = static_cast<std::uint64_t>(scene.integer("stop.max_steps"));
+  if (max_steps > 0 && max_steps < ck.world.step)
     throw ConfigError("resume: stop.max_steps = " + std::to_string(max_steps) + " is below the step the run has "
-                      "reached, " + std::to_string(ck->world.step) + " (" + used + "); a run cannot be cut back. "
+                      "reached, " + std::to_string(ck.world.step) + " (" + used + "); a run cannot be cut back. "
                       "Use a larger value or 0 (no limit)");
+  return scene;
+}
+
+// The run file cut back to the checkpoint (`progress`'s rows and snapshots), or, when it cannot
+// be read, a new one (the old file moved aside; run.problem set, progress's counts zeroed). A
+// copy that cannot be written (a full disk) stops the resume with the old file untouched.
+std::unique_ptr<RunFile> reopenRunFile(StoredRun& run, const SceneConfig& scene, RunProgress& progress,
+                                       std::uint64_t step) {
+  namespace fs = std::filesystem;
+  if (run.problem.empty()) {
+    try {
+      requireRoomToRewrite(run.path, 0);  // the copy holds at most what the old file holds
+      const std::string lost = RunFile::rebuildForResume(run.path, progress.series_rows, progress.snapshots);
+      if (!lost.empty())
+        std::fprintf(stderr, "rods: warning: %s was damaged by the interruption; not recovered: %s\n",
+                     run.path.c_str(), lost.c_str());
+    } catch (const RunFileUnreadable& e) {
+      run.problem = e.what();
+    }
+    if (run.problem.empty()) return std::make_unique<RunFile>(run.path, scene);
+  }
+  // The simulation state is safe in the checkpoint; the damaged file keeps what it holds.
+  std::string moved;
+  if (fs::exists(run.path)) {
+    const std::string aside = unusedName(run.path + ".damaged-step" + std::to_string(step));
+    std::error_code ec;
+    fs::rename(run.path, aside, ec);
+    if (ec)
+      throw std::runtime_error("run file " + run.path + " is unusable (" + run.problem + ") and cannot be moved "
+                               "aside to " + aside + " (" + ec.message() + "); nothing was changed");
+    moved = "; moved to " + aside;
+  }
+  std::fprintf(stderr, "rods: warning: run file unusable (%s)%s; a new run file continues from step %llu\n",
+               run.problem.c_str(), moved.c_str(), static_cast<unsigned long long>(step));
+  progress.series_rows = progress.snapshots = 0;
+  return std::make_unique<RunFile>(run.path, scene, progress.run_id);
+}
+
+}  // namespace
+
+DepositionResult resumeDeposition(const std::string& path, const std::vector<std::string>& sets,
+                                  const DepositionOptions& opt) {
+  const std::string run_dir = runDirOf(path);
+  const RunLock lock(run_dir, "resume");  // before reading anything: a live run may be writing
+  std::vector<std::string> candidates = {path};
+  if (std::filesystem::is_directory(path)) {
+    candidates = CheckpointFolder(run_dir).newestFirst();
+    if (candidates.empty())
+      throw ConfigError("resume: '" + path + "' holds no checkpoints (looked for " + path + "/checkpoints/step_*.h5)");
+  }
+  StoredRun run = readStoredRun(run_dir + "/run.h5");
+  std::string used;
+  Checkpoint ck = newestUsableCheckpoint(candidates, run, path, used);
+  const SceneConfig scene = resumedScene(ck, used, sets);
+  const DepositionSpec spec = DepositionSpec::from(scene);
 
   // A finished run (its final state is this checkpoint's) continues only if a stop setting now
   // lets it; otherwise nothing is touched.
-  if (!final_hash.empty() && final_hash == hex64(stateHash(ck->world))) {
-    const std::string why = spec.loopSettings().stop.reasonAt(ck->progress, ck->world);
-    if (!why.empty()) {
+  if (!run.final_hash.empty() && run.final_hash == hex64(stateHash(ck.world))) {
+    if (const std::string why = spec.loopSettings().stop.reasonAt(ck.progress, ck.world); !why.empty()) {
       DepositionResult res;
       res.already_finished = true;
-      res.settlement = final_settlement;
+      res.settlement = run.final_settlement;
       res.stop_reason = why;
       res.checkpoint_file = used;
-      res.steps = ck->world.step;
-      res.sim_time = ck->world.time;
-      res.inserted = ck->progress.feeder_inserted;
-      res.run_file = run_path;
+      res.steps = ck.world.step;
+      res.sim_time = ck.world.time;
+      res.inserted = ck.progress.feeder_inserted;
+      res.run_file = run.path;
       return res;
     }
   }
 
-  Session s{scene, spec, std::move(ck->world), Feeder(FeedSpec{}, 0), ck->progress, run_dir};
+  Session s{scene, spec, std::move(ck.world), Feeder(FeedSpec{}, 0), ck.progress, run_dir};
   s.feeder = spec.feeder(s.world);
   s.feeder.restore(s.progress.feeder_inserted, s.progress.feeder_random);
-  std::unique_ptr<RunFile> out;
-  if (run_problem.empty()) {
-    // A file that cannot be read is set aside below; a copy that cannot be written (a full disk)
-    // stops the resume with the old file untouched.
-    try {
-      requireRoomToRewrite(run_path, 0);  // the copy holds at most what the old file holds
-      const std::string lost = RunFile::rebuildForResume(run_path, s.progress.series_rows, s.progress.snapshots);
-      if (!lost.empty())
-        std::fprintf(stderr, "rods: warning: %s was damaged by the interruption; not recovered: %s\n",
-                     run_path.c_str(), lost.c_str());
-    } catch (const RunFileUnreadable& e) {
-      run_problem = e.what();
-    }
-    if (run_problem.empty()) out = std::make_unique<RunFile>(run_path, scene);
-  }
-  if (!out) {
-    // The simulation state is safe in the checkpoint; the damaged file keeps what it holds.
-    std::string moved;
-    if (fs::exists(run_path)) {
-      const std::string aside = unusedName(run_path + ".damaged-step" + std::to_string(s.world.step));
-      std::error_code ec;
-      fs::rename(run_path, aside, ec);
-      if (ec)
-        throw std::runtime_error("run file " + run_path + " is unusable (" + run_problem + ") and cannot be moved "
-                                 "aside to " + aside + " (" + ec.message() + "); nothing was changed");
-      moved = "; moved to " + aside;
-    }
-    std::fprintf(stderr, "rods: warning: run file unusable (%s)%s; a new run file continues from step %llu\n",
-                 run_problem.c_str(), moved.c_str(), static_cast<unsigned long long>(s.world.step));
-    s.progress.series_rows = s.progress.snapshots = 0;
-    out = std::make_unique<RunFile>(run_path, scene, s.progress.run_id);
-  }
+  const std::unique_ptr<RunFile> out = reopenRunFile(run, scene, s.progress, s.world.step);
   if (!opt.quiet)
     std::printf("resuming from %s: step %llu, t = %.4f s, %d of %d rods inserted\n", used.c_str(),
                 static_cast<unsigned long long>(s.world.step), s.world.time, s.progress.feeder_inserted,
                 spec.count);
-  return continueRun(s, *out, opt, !run_problem.empty());
+  return continueRun(s, *out, opt, !run.problem.empty());
 }
 
 }  // namespace rods
