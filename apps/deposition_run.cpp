@@ -112,11 +112,10 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   GraphOptions go;
   go.threads = opt.threads >= 0 ? opt.threads : s.spec.threads;
   go.analysis = s.spec.output.in_situ;  // the analysis node exists only when asked for
-  GraphStepper stepper(s.world, go);
-  GraphLoopStepper stepping(stepper, go.analysis);
+  GraphLoopStepper stepper(s.world, go);
   DepositionLoop::Settings settings = s.spec.loopSettings();
   if (opt.quiet) settings.progress_every_seconds = 0;
-  DepositionLoop loop(settings, s.world, s.feeder, s.progress, stepping);
+  DepositionLoop loop(settings, s.world, s.feeder, s.progress, stepper);
   RunFileRecorder recorder(out, s.spec.feed.rate);
   CheckpointKeeper checkpoints(s.out_dir, out, s.scene.toToml(), s.spec.checkpoint.keep, opt.checkpoint_hooks);
   ProgressPrinter printer(opt.quiet);
@@ -149,7 +148,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   res.stop_reason = res.signal ? "interrupted by signal " + std::to_string(res.signal) : end.reason;
   res.steps = s.world.step;
   res.steps_run = loop.stepsRun();
-  res.pair_findings = stepper.pairFindings();
+  res.pair_findings = stepper.graph().pairFindings();
   res.skin = go.skin;
   res.sim_time = s.world.time;
   res.inserted = s.feeder.inserted();

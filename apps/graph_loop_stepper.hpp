@@ -1,5 +1,5 @@
 #pragma once
-// The graph stepper (parallel/) as the deposition loop's stepper.
+// The graph stepper (parallel/) as the protocols' stepper (core/protocol/loop_stepper.hpp).
 #include "graph_stepper.hpp"
 #include "loop_stepper.hpp"
 
@@ -7,20 +7,21 @@ namespace rods {
 
 class GraphLoopStepper final : public LoopStepper {
  public:
-  // `in_situ`: the stepper was made with GraphOptions::analysis (output.in_situ).
-  GraphLoopStepper(GraphStepper& stepper, bool in_situ) : stepper_(stepper), in_situ_(in_situ) {}
+  GraphLoopStepper(World& w, const GraphOptions& options) : stepper_(w, options), in_situ_(options.analysis) {}
   void step() override { stepper_.step(); }
   void particlesChanged() override { stepper_.particlesChanged(); }
   void syncWorld() override { stepper_.syncWorld(); }
   const StepStats& lastStats() const override { return stepper_.lastStats(); }
+  // The in-situ columns when the stepper was made with GraphOptions::analysis (output.in_situ).
   std::optional<InSituColumns> inSitu(int rods) const override {
     if (!in_situ_) return std::nullopt;
     const InSituAnalysis& an = stepper_.lastAnalysis();
     return InSituColumns{an.coordination(rods), rods > 0 ? an.kinetic_rotational / rods : 0};
   }
+  const GraphStepper& graph() const { return stepper_; }
 
  private:
-  GraphStepper& stepper_;
+  GraphStepper stepper_;
   bool in_situ_;
 };
 

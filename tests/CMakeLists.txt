@@ -21,10 +21,13 @@ foreach(t ${RODS_PARALLEL_TESTS})
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
 
-# The deposition loop with a recording observer: core and its protocol only.
+# The protocols (the deposition loop with a recording observer, the averaging): core only.
 add_executable(test_deposition_loop test_deposition_loop.cpp)
 target_link_libraries(test_deposition_loop PRIVATE rods_protocol rods_test_main)
 add_test(NAME test_deposition_loop COMMAND test_deposition_loop)
+add_executable(test_averaging_protocol test_averaging_protocol.cpp)
+target_link_libraries(test_averaging_protocol PRIVATE rods_protocol rods_test_main)
+add_test(NAME test_averaging_protocol COMMAND test_averaging_protocol)
 
 # io on its own: scene files and the typed scene.
 add_executable(test_scene_config test_scene_config.cpp)

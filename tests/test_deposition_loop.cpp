@@ -7,26 +7,14 @@
 #include <vector>
 
 #include "deposition_loop.hpp"
-#include "serial_stepper.hpp"
+#include "serial_loop_stepper.hpp"
 #include "shape.hpp"
 #include "stop_rule.hpp"
 
 using namespace rods;
+using rods::test::SerialLoopStepper;
 
 namespace {
-
-// The serial reference stepper as the loop's stepper (it keeps world.contacts current itself).
-class SerialLoopStepper final : public LoopStepper {
- public:
-  explicit SerialLoopStepper(World& w) : stepper_(w) {}
-  void step() override { stepper_.step(); }
-  void particlesChanged() override { stepper_.particlesChanged(); }
-  void syncWorld() override {}
-  const StepStats& lastStats() const override { return stepper_.lastStats(); }
-
- private:
-  SerialStepper stepper_;
-};
 
 // Every notification as "name@step", and the outcome.
 struct Recorder final : DepositionObserver {
