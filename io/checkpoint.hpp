@@ -6,36 +6,18 @@
 // all of it is verified on load. Files are written to FILE.tmp, fsynced and renamed, so a crash
 // at any moment leaves either the old or the new checkpoint, never a half-written one.
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "run_progress.hpp"
 #include "world.hpp"
 
 namespace rods {
 
 // 2: RunProgress gained landed_time (format 1 files are read with landed_time = feed_end_time).
 inline constexpr std::int64_t kCheckpointFormat = 3;
-
-// What a deposition carries besides the world, and where its output file stood.
-struct RunProgress {
-  std::string run_id;              // ties checkpoints to their run file
-  int feeder_inserted = 0;
-  std::string feeder_random;       // generator state (std::mt19937_64 text form)
-  double feed_end_time = -1;       // time of the last insertion (-1: still feeding)
-  // When the relaxation clock started (-1: not yet): the first series row after the last
-  // insertion with no rod in flight (every rod touching something), or the landing deadline.
-  double landed_time = -1;
-  double ke_ref = -1;              // peak KE/rod since landed_time
-  // Time of the newest insertion: the feed's stall guard (stop.feed_stall_time; format 3; older
-  // checkpoints take their own time, so the guard's clock restarts there).
-  double last_insertion_time = 0;
-  double ke = 0;                   // KE/rod at the last series row
-  double wall_seconds = 0;         // wall time of all sessions up to the checkpoint
-  double energy_in = 0;            // KE + PE of every rod when inserted (the energy guard)
-  std::uint64_t series_rows = 0;   // rows of /series written up to the checkpoint
-  std::uint64_t snapshots = 0;     // snapshots written up to the checkpoint
-};
 
 struct Checkpoint {
   std::string scene_toml;
@@ -48,11 +30,18 @@ struct CheckpointError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What tests inject into checkpoint writing (production code leaves it empty).
+struct CheckpointHooks {
+  // Called with the file written but still open: a crash test holds it here so that its kill
+  // lands mid-write.
+  std::function<void()> before_close;
+};
+
 // `w.contacts` must be current (GraphStepper::syncWorld). Writes PATH.tmp (every write and the
 // close checked), reopens it to check that every dataset is whole, fsyncs and renames it into
 // place; throws CheckpointError (with nothing replaced) when any step fails.
 void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
-                     const std::string& scene_toml);
+                     const std::string& scene_toml, const CheckpointHooks& hooks = {});
 // About how many bytes the checkpoint of w takes.
 std::uint64_t checkpointBytes(const World& w);
 // Reads and verifies format, version and checksum; throws CheckpointError.
@@ -61,7 +50,7 @@ Checkpoint readCheckpoint(const std::string& path);
 // The checkpoints of a run folder: RUN_DIR/checkpoints/step_<step>.h5, the newest `keep` kept.
 class CheckpointFolder {
  public:
-  explicit CheckpointFolder(const std::string& run_dir);
+  explicit CheckpointFolder(const std::string& run_dir, CheckpointHooks hooks = {});
   // Checks the room (CheckpointError naming it), writes the checkpoint of w.step, deletes the oldest beyond `keep` (never the new one) and
   // stale temporary files (left by a killed write); returns the path.
   std::string write(const World& w, const RunProgress& progress, const std::string& scene_toml, int keep);
@@ -71,6 +60,7 @@ class CheckpointFolder {
 
  private:
   std::string dir_;
+  CheckpointHooks hooks_;
 };
 
 }  // namespace rods

@@ -8,7 +8,7 @@ set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase 
     test_static_contacts test_dynamics test_contact_laws test_energy test_feeder test_in_flight
     test_random_pile)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
-set(RODS_APP_TESTS test_scene_config test_deposition test_checkpoint test_stability test_analyze_run test_campaign
+set(RODS_APP_TESTS test_deposition test_checkpoint test_stability test_analyze_run test_campaign
     test_slurm_launcher test_campaign_status
     test_averaged_packing test_durable_writes)
 foreach(t ${RODS_TESTS})
@@ -22,6 +22,21 @@ foreach(t ${RODS_PARALLEL_TESTS})
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
 
+# The protocols (the deposition loop with a recording observer, the averaging): core only.
+add_executable(test_deposition_loop test_deposition_loop.cpp)
+target_link_libraries(test_deposition_loop PRIVATE rods_protocol rods_test_main)
+add_test(NAME test_deposition_loop COMMAND test_deposition_loop)
+add_executable(test_averaging_protocol test_averaging_protocol.cpp)
+target_link_libraries(test_averaging_protocol PRIVATE rods_protocol rods_test_main)
+add_test(NAME test_averaging_protocol COMMAND test_averaging_protocol)
+
+# io on its own: scene files and the typed scene.
+add_executable(test_scene_config test_scene_config.cpp)
+target_link_libraries(test_scene_config PRIVATE rods_io rods_test_main)
+add_test(NAME test_scene_config COMMAND test_scene_config)
+add_executable(test_scene_spec test_scene_spec.cpp)
+target_link_libraries(test_scene_spec PRIVATE rods_io rods_test_main)
+add_test(NAME test_scene_spec COMMAND test_scene_spec)
 add_executable(test_picture_xdmf test_picture_xdmf.cpp)
 target_link_libraries(test_picture_xdmf PRIVATE rods_io rods_test_main)
 add_test(NAME test_picture_xdmf COMMAND test_picture_xdmf)
@@ -48,6 +63,10 @@ add_subdirectory(analysis)
 add_test(NAME rods_cli_resume
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_resume.py $<TARGET_FILE:rods>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/pile.toml ${CMAKE_CURRENT_BINARY_DIR}/cli-resume)
+
+# The run file's names agree in io/run_schema.hpp and apps/figures/run_schema.py.
+add_test(NAME run_schema_names
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_schema.py ${CMAKE_SOURCE_DIR})
 
 # The figure scripts on synthetic run files.
 add_subdirectory(figures)
