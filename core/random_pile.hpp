@@ -1,7 +1,8 @@
 #pragma once
 // A dense pile of randomly oriented rods, built in seconds for benchmarks: each rod is tried at
-// `tries` random positions and angles, lowered from above the local surface until it touches the
-// floor or another rod, and placed where it comes to rest lowest (a greedy sequential deposition).
+// `tries` random angles and offsets (within half a rod length) around one random spot, lowered
+// from above the local surface until it touches the floor or another rod, and placed where it
+// comes to rest lowest (a greedy sequential deposition that fills the spot's holes).
 // Unlike makePackedBed's brick lattice, its tilted rods have bounding boxes that overlap many
 // neighbours, as a real deposit's do; it still needs a short settling under gravity.
 #include <cstdint>
