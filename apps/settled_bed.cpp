@@ -29,14 +29,15 @@ std::string settledBedFile(int count, double d, double bo, const std::string& ca
 
 namespace {
 
-// Steps the bed `seconds` at the coarse step 2e-5, then sets the paper's step back.
-void settle(World& w, double seconds) {
+constexpr double kCoarseDt = 2e-5;
+
+// Steps the bed `seconds` at step `dt`, then sets the paper's step back and the clock to zero.
+void settle(World& w, double seconds, double dt) {
   const double paper_dt = w.params.dt;
-  const double coarse_dt = 2e-5;
-  changeTimeStep(w, coarse_dt);
+  changeTimeStep(w, dt);
   {
     GraphStepper s(w);
-    s.run(static_cast<std::uint64_t>(seconds / coarse_dt + 0.5));
+    s.run(static_cast<std::uint64_t>(seconds / dt + 0.5));
     s.syncWorld();
   }
   changeTimeStep(w, paper_dt);
@@ -59,7 +60,7 @@ World settledBed(int count, double d, double bo, const std::string& cache_dir, d
     spec.aspect_ratio = d;
     spec.bond_number = bo;
     w = makePackedBed(spec, p);
-    settle(w, 0.2);  // the weight compresses the contacts; the compression wave decays
+    settle(w, 0.2, kCoarseDt);  // the weight compresses the contacts; the compression wave decays
   } else {
     RandomPileSpec spec;
     spec.count = count;
@@ -73,14 +74,10 @@ World settledBed(int count, double d, double bo, const std::string& cache_dir, d
     // cohesion is then switched on for 0.1 s at the paper's step.
     const double cohesion = w.params.cohesion_force;
     w.params.cohesion_force = 0.0;
-    settle(w, 2.0);
+    settle(w, 2.0, kCoarseDt);
     if (cohesion > 0.0) {
       w.params.cohesion_force = cohesion;
-      GraphStepper s(w);
-      s.run(static_cast<std::uint64_t>(0.1 / w.params.dt + 0.5));
-      s.syncWorld();
-      w.step = 0;
-      w.time = 0;
+      settle(w, 0.1, w.params.dt);
     }
   }
   std::filesystem::create_directories(cache_dir);

@@ -184,8 +184,7 @@ void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<s
       const Vec2 a0(g.vx[oa], g.vy[oa]), ea(g.vx[oa + 1] - g.vx[oa], g.vy[oa + 1] - g.vy[oa]);
       const Vec2 b0(g.vx[ob], g.vy[ob]), eb(g.vx[ob + 1] - g.vx[ob], g.vy[ob + 1] - g.vy[ob]);
       const double reach = sa.radius + sb.radius + margin;
-      separated = coresSeparated(a0, ea, sa.edge_length, b0, eb, sb.edge_length,
-                                       reach + safety * (1.0 + reach));
+      separated = coresSeparated(a0, ea, sa.edge_length, b0, eb, sb.edge_length, reach + safety * (1.0 + reach));
     }
     if (!separated) pairs[kept++] = pair;
   }

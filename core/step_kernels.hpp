@@ -68,10 +68,9 @@ bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint6
 
 // Removes from `pairs` (id pairs, sorted; the order is kept) the rod-rod pairs whose cores are
 // farther apart than their sweep radii plus `margin` along the normal or the direction of one
-// core (coresSeparated). With margin =
-// detection range + sqrt(2) skin, such a pair cannot touch before some vertex has moved skin / 2
-// along x or y (when the Verlet skin finds pairs again): a move of m per axis shifts a point by
-// at most sqrt(2) m across any line. Tilted rods have boxes that overlap many neighbours they do
+// core (coresSeparated). With margin = detection range + sqrt(2) skin, such a pair cannot touch
+// before some vertex has moved skin / 2 along x or y (when the Verlet skin finds pairs again): a
+// move of m per axis shifts a point by at most sqrt(2) m across any line. Tilted rods have boxes that overlap many neighbours they do
 // not touch; this keeps them out of the kept pairs that the narrowphase tests every step.
 void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<std::uint64_t>& pairs,
                            double margin);
