@@ -101,7 +101,7 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t id_a = static_cast<std::uint32_t>(pairs[k] >> 32);
     const std::uint32_t id_b = static_cast<std::uint32_t>(pairs[k]);
-    const int a = w.index_of_id[id_a], b = w.index_of_id[id_b];
+    const int a = static_cast<int>(id_a), b = static_cast<int>(id_b);  // ids are indices
     // Kept pairs (the Verlet skin) are found with grown boxes: those whose boxes do not overlap
     // now cannot touch, and are skipped for four comparisons.
     if (!g.boxes[a].overlaps(g.boxes[b])) continue;
@@ -174,8 +174,7 @@ void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<s
   const double safety = 1e-9;
   std::size_t kept = 0;
   for (const std::uint64_t pair : pairs) {
-    const int a = w.index_of_id[static_cast<std::uint32_t>(pair >> 32)];
-    const int b = w.index_of_id[static_cast<std::uint32_t>(pair)];
+    const int a = static_cast<int>(pair >> 32), b = static_cast<int>(static_cast<std::uint32_t>(pair));
     const WorldGeometry::ShapeInfo& sa = g.shape_info[p.shape[a]];
     const WorldGeometry::ShapeInfo& sb = g.shape_info[p.shape[b]];
     bool separated = false;

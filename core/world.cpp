@@ -33,9 +33,9 @@ std::uint32_t World::addShape(const Shape& s) {
 
 namespace {
 std::uint32_t nextId(const World& w) {
-  if (w.index_of_id.size() > FeatureKey::kMaxId)
+  if (static_cast<std::size_t>(w.particles.size()) > FeatureKey::kMaxId)
     throw std::length_error("too many particles for the 24-bit contact key");
-  return static_cast<std::uint32_t>(w.index_of_id.size());
+  return static_cast<std::uint32_t>(w.particles.size());
 }
 }  // namespace
 
@@ -44,10 +44,8 @@ std::uint32_t World::addParticle(std::uint32_t shape, const Vec2& pos, double an
   if (shape >= shapes.size()) throw std::out_of_range("unknown shape index");
   const AreaMoments m = areaMoments(shapes[shape]);
   const std::uint32_t pid = nextId(*this);
-  const int idx = particles.add(pid, shape, params.density * m.area,
-                                params.density * m.second_moment, false, pos, angle, vel, omega,
-                                params.dt);
-  index_of_id.push_back(idx);
+  particles.add(pid, shape, params.density * m.area, params.density * m.second_moment, false, pos,
+                angle, vel, omega, params.dt);
   return pid;
 }
 
@@ -55,9 +53,7 @@ std::uint32_t World::addWall(const Vec2& a, const Vec2& b, double radius) {
   const WallPlacement wp = makeWall(a, b, radius);
   const std::uint32_t shape = addShape(wp.shape);
   const std::uint32_t pid = nextId(*this);
-  const int idx = particles.add(pid, shape, 1.0, 1.0, true, wp.centre, wp.angle, Vec2(0, 0), 0.0,
-                                params.dt);
-  index_of_id.push_back(idx);
+  particles.add(pid, shape, 1.0, 1.0, true, wp.centre, wp.angle, Vec2(0, 0), 0.0, params.dt);
   return pid;
 }
 

@@ -18,8 +18,7 @@ struct World {
   IntegratorKind integrator = IntegratorKind::Gear5;
   double gear_c0 = 3.0 / 16.0;  // 3/20 is the textbook value for position-only forces
   std::vector<Shape> shapes;
-  ParticleStore particles;
-  std::vector<std::int32_t> index_of_id;  // dense index of every particle id
+  ParticleStore particles;  // particle i has id i: particles are only ever appended
   std::vector<Contact> contacts;          // sorted by key; carries the tangential springs
   std::uint64_t step = 0;
   double time = 0.0;

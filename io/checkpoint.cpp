@@ -155,7 +155,7 @@ void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgre
     out.put("/particles/y", joinColumns(p.y), p.y[0].size());
     out.put("/particles/theta", joinColumns(p.th), p.th[0].size());
     out.put("/particles/contact_count", p.contact_count);
-    out.put("/particles/index_of_id", w.index_of_id);
+    out.put("/particles/index_of_id", identityIndexOfId(p));
     const std::size_t m = w.contacts.size();
     std::vector<std::uint64_t> key(m);
     std::vector<std::int32_t> a(m), b(m);
@@ -243,7 +243,7 @@ Checkpoint readCheckpoint(const std::string& path) {
     splitColumns(in.get<double>("/particles/y", kGearOrder * n), n, p.y);
     splitColumns(in.get<double>("/particles/theta", kGearOrder * n), n, p.th);
     p.contact_count = in.get<std::uint16_t>("/particles/contact_count", n);
-    w.index_of_id = in.get<std::int32_t>("/particles/index_of_id", f.length("/particles/index_of_id"));
+    requireIdsAreIndices(p, in.get<std::int32_t>("/particles/index_of_id", f.length("/particles/index_of_id")));
     const auto key = in.get<std::uint64_t>("/contacts/key", m);
     const auto a = in.get<std::int32_t>("/contacts/a", m);
     const auto b = in.get<std::int32_t>("/contacts/b", m);

@@ -42,10 +42,24 @@ void serialize(Archive& ar, Contact& c) {
   ar(c.key, c.a, c.b, c.nx, c.ny, c.px, c.py, c.delta, c.xi_x, c.xi_y, c.fx, c.fy, c.tau_a, c.tau_b);
 }
 
+// Files before rods 0.7.1 kept an id -> index map beside the particles. Ids are indices
+// (particles are only ever appended), so files keep the map's place, written as the identity,
+// and a file whose ids or map are not the identity is refused.
+inline std::vector<std::int32_t> identityIndexOfId(const ParticleStore& p) {
+  std::vector<std::int32_t> map(p.size());
+  for (int i = 0; i < p.size(); ++i) map[i] = i;
+  return map;
+}
+// Throws std::runtime_error unless every id and the map are the identity.
+void requireIdsAreIndices(const ParticleStore& p, const std::vector<std::int32_t>& index_of_id);
+
 template <class Archive>
 void serialize(Archive& ar, World& w) {
-  ar(w.params, w.integrator, w.gear_c0, w.shapes, w.particles, w.index_of_id, w.contacts, w.step,
+  std::vector<std::int32_t> index_of_id;
+  if constexpr (Archive::is_saving::value) index_of_id = identityIndexOfId(w.particles);
+  ar(w.params, w.integrator, w.gear_c0, w.shapes, w.particles, index_of_id, w.contacts, w.step,
      w.time);
+  if constexpr (Archive::is_loading::value) requireIdsAreIndices(w.particles, index_of_id);
 }
 
 // Whole-world binary files (no checksum: for caches; checkpoints add their own envelope).

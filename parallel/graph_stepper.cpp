@@ -724,7 +724,7 @@ std::size_t GraphStepper::memoryBytes() const {
   std::size_t total = bytes(p.id) + bytes(p.shape) + bytes(p.inv_mass) + bytes(p.inv_inertia) +
                       bytes(p.mass) + bytes(p.fx) + bytes(p.fy) + bytes(p.tau);
   for (int k = 0; k < kGearOrder; ++k) total += bytes(p.x[k]) + bytes(p.y[k]) + bytes(p.th[k]);
-  total += bytes(m.w.contacts) + bytes(m.w.index_of_id);
+  total += bytes(m.w.contacts);
   total += bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy) + bytes(m.geometry.boxes);
   total += bytes(m.band_of) + bytes(m.slot_of) + bytes(m.spring_band) + bytes(m.spring_begin) +
            bytes(m.spring_count) + bytes(m.imported_springs) + bytes(m.next_band) + bytes(m.grown) +

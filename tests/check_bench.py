@@ -22,7 +22,7 @@ r = bench("--threads", "1,2", "--json", out)
 assert r.returncode == 0, r.stderr
 print(r.stdout)
 assert "built now" in r.stdout, r.stdout                      # the first call builds the bed
-assert os.path.exists(os.path.join(cache, "pile_n150_d3_bo0_mu0.5_v1.bin"))  # the deposited bed by default
+assert os.path.exists(os.path.join(cache, "pile_n150_d3_bo0_mu0.5_v2.bin"))  # the deposited bed by default
 assert "settled deposited bed: 150 rods" in r.stdout, r.stdout
 assert re.search(r"machine: \d+ cores, load average [0-9.]+ before the run", r.stdout), r.stdout
 assert "rods bench: 2 threads:" in r.stderr, r.stderr          # a progress line per thread count

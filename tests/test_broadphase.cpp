@@ -118,8 +118,7 @@ TEST_CASE("rod pairs dropped across a core line cannot touch before the skin fin
     gm.layout(moved);
     computeGeometry(moved, gm, 0.0, 0, p.size());
     for (const std::uint64_t pair : all) {
-      const int a = moved.index_of_id[static_cast<std::uint32_t>(pair >> 32)];
-      const int b = moved.index_of_id[static_cast<std::uint32_t>(pair)];
+      const int a = static_cast<int>(pair >> 32), b = static_cast<int>(static_cast<std::uint32_t>(pair));
       int hits = 0;
       forEachFeatureContact(gm.shapeOf(moved, a), gm.shapeOf(moved, b), 0.0,
                             [&](int, int, int, const VertexEdgeHit&) { ++hits; });

@@ -15,6 +15,7 @@
 #include "hash64.hpp"
 #include "hdf5_file.hpp"
 #include "state_hash.hpp"
+#include "world_archive.hpp"
 
 using namespace rods;
 namespace fs = std::filesystem;
@@ -176,7 +177,6 @@ TEST_CASE("a checkpoint restores the world bit-exactly and continues identically
   CHECK(r.particles.th == w.particles.th);
   CHECK(r.particles.contact_count == w.particles.contact_count);
   CHECK(r.particles.first_mobile == w.particles.first_mobile);
-  CHECK(r.index_of_id == w.index_of_id);
   REQUIRE(r.contacts.size() == w.contacts.size());
   for (std::size_t k = 0; k < w.contacts.size(); ++k) {
     const Contact &x = r.contacts[k], &y = w.contacts[k];
@@ -223,6 +223,20 @@ TEST_CASE("resume in a new session equals the uninterrupted run, for 1 and 2 thr
     CHECK(finalHash(split) == finalHash(whole));
     requireSameOutput(whole, split);
   }
+}
+
+TEST_CASE("a world file keeps ids equal to indices and refuses one that does not", "[checkpoint]") {
+  World w;
+  addBox(w, 20.0, 10.0);
+  const std::uint32_t rod = w.addShape(makeRod(3.0));
+  for (int k = 0; k < 4; ++k) REQUIRE(w.addParticle(rod, Vec2(3.0 + 4 * k, 2.0), 0.0) == static_cast<std::uint32_t>(3 + k));
+  const std::string dir = freshDir("ids");
+  fs::create_directories(dir);
+  saveWorldBinary(w, dir + "/good.bin");
+  CHECK(loadWorldBinary(dir + "/good.bin").particles.id == w.particles.id);
+  w.particles.id[4] = 9;
+  saveWorldBinary(w, dir + "/bad.bin");
+  CHECK_THROWS_WITH(loadWorldBinary(dir + "/bad.bin"), Catch::Contains("particle 4 has id 9"));
 }
 
 TEST_CASE("bad checkpoints are rejected with the file and the problem", "[checkpoint]") {

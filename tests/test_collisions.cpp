@@ -37,7 +37,7 @@ Impact runImpact(double v, double gamma_n, bool onto_wall, double dt,
   Impact out;
   int touching_steps = 0;
   bool touched = false;
-  const int i = w.index_of_id[stem];
+  const int i = static_cast<int>(stem);  // ids are indices
   for (int s = 0; s < 2000000; ++s) {
     stepper.step();
     const bool in_contact = !w.contacts.empty() && w.contacts[0].delta > 0;

@@ -130,7 +130,7 @@ Result run(const Method& m, double dt, double v, double gamma_n, double phase = 
   // The fraction of a step by which the onset falls between grid points is set by `phase`.
   const double gap = 1e-3 + phase * v * dt;
   const std::uint32_t id = w.addParticle(rod, Vec2(0, 0.5 + kHalf + gap), std::numbers::pi / 2, Vec2(0, -v));
-  const int i = w.index_of_id[id];
+  const int i = static_cast<int>(id);  // ids are indices
   SerialStepper st(w);
   const auto overlap = [&] { return 0.5 + kHalf - w.particles.y[0][i]; };
   const auto vel = [&] { return w.particles.y[1][i] / dt; };  // dy/dt
@@ -201,7 +201,7 @@ double restingGrowth(const Method& m, double dt, double delta0, double gamma_n) 
   const std::uint32_t rod = w.addShape(makeRod(kD));
   const double amp0 = 1e-3 * delta0;  // initial displacement
   const std::uint32_t id = w.addParticle(rod, Vec2(0, 0.5 + kHalf - delta0 + amp0), std::numbers::pi / 2);
-  const int i = w.index_of_id[id];
+  const int i = static_cast<int>(id);  // ids are indices
   w.particles.inv_inertia[i] = 0.0;  // a standing rod falls over under this load: keep it upright
   SerialStepper st(w);
   const double k_eff = 1.5 * w.params.k_n * std::sqrt(delta0);
@@ -342,7 +342,7 @@ Result run(const Method& m, double dt) {
   const double tilt = 0.2, half = 0.5 * (kD - 1);
   const double v = std::sqrt(2 * 10.0 * 0.5);
   const std::uint32_t id = w.addParticle(rod, Vec2(0, 0.5 + 1e-3 + half * std::sin(tilt)), tilt, Vec2(0, -v), 0.0);
-  const int i = w.index_of_id[id];
+  const int i = static_cast<int>(id);  // ids are indices
   SerialStepper st(w);
   Result r;
   const double ke0 = w.kineticEnergy();

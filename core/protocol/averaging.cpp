@@ -96,17 +96,13 @@ analysis::Packing averagedPacking(World& w, double seconds, const AveragingStepp
   if (steps < 2) throw std::invalid_argument("averaging window is shorter than two time steps");
   ParticleStore& p = w.particles;
   const int m0 = p.first_mobile, n = p.mobileCount();
-  std::vector<std::uint32_t> rod_id(n);
+  // Rod r is particle m0 + r (particles are only ever appended, so indices do not move).
   std::vector<Vec2> start(n);
-  for (int k = 0; k < n; ++k) {
-    rod_id[k] = p.id[m0 + k];
-    start[k] = p.position(m0 + k);
-  }
-
-  std::vector<int> rod_of_id(w.index_of_id.size(), -1);
+  std::vector<int> rod_of_id(p.size(), -1);
   std::vector<double> mass(n);
   for (int r = 0; r < n; ++r) {
-    rod_of_id[rod_id[r]] = r;
+    start[r] = p.position(m0 + r);
+    rod_of_id[m0 + r] = r;
     mass[r] = p.mass[m0 + r];
   }
   // The instantaneous network the run ended with, for comparison.
@@ -132,7 +128,7 @@ analysis::Packing averagedPacking(World& w, double seconds, const AveragingStepp
     const double wt = s * s;
     w_total += wt;
     for (int r = 0; r < n; ++r) {
-      const int i = w.index_of_id[rod_id[r]];
+      const int i = m0 + r;
       sx[r] += wt * p.x[0][i];
       sy[r] += wt * p.y[0][i];
       sth[r] += wt * p.th[0][i];
@@ -150,7 +146,7 @@ analysis::Packing averagedPacking(World& w, double seconds, const AveragingStepp
   out.aspect_ratio.resize(n);
   out.area.resize(n);
   for (int r = 0; r < n; ++r) {
-    const int i = w.index_of_id[rod_id[r]];
+    const int i = m0 + r;
     out.x[r] = sx[r] / w_total;
     out.y[r] = sy[r] / w_total;
     out.theta[r] = sth[r] / w_total;
