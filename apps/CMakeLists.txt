@@ -1,5 +1,5 @@
 add_library(rods_app stop_signals.cpp deposition_run.cpp analyze_run.cpp averaged_packing.cpp
-            campaign.cpp campaign_file.cpp campaign_plan.cpp campaign_report.cpp process_pool.cpp
+            campaign.cpp campaign_plan.cpp campaign_report.cpp process_pool.cpp
             run_status.cpp slurm_launcher.cpp campaign_status.cpp
             settled_bed.cpp scaling_bench.cpp
             checkpoint_keeper.cpp progress_printer.cpp test_hooks.cpp)

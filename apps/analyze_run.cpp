@@ -8,6 +8,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "analysis_record.hpp"
 #include "checkpoint.hpp"
 #include "durable_file.hpp"
 #include "hash64.hpp"
@@ -237,7 +238,7 @@ Packing readStoredPacking(const h5::File& f, const std::string& path, AveragingR
   r.ke_start = f.attributeReal(g, rs::kAverageKeStart);
   r.ke_end = f.attributeReal(g, rs::kAverageKeEnd);
   r.residual_median = f.attributeReal(g, rs::kAverageResidualMedian);
-  r.residual_p90 = f.attributeReal(g, "residual_p90");
+  r.residual_p90 = f.attributeReal(g, rs::kAverageResidualP90);
   r.residual_start_median = f.attributeReal(g, rs::kAverageResidualStartMedian);
   r.displacement_median = f.attributeReal(g, rs::kAverageDisplacementMedian);
   r.steps = static_cast<std::uint64_t>(f.attributeInt(g, rs::kAverageSteps));
@@ -342,104 +343,82 @@ AnalysedScene analysedScene(const std::string& path) {
           f.attributeInt(rs::kScene, "run.seed")};
 }
 
-// The /analysis group (docs/output.md) of one analysis.
-void writeAnalysisGroup(h5::File& f, const analysis::AnalysisResult& r, const Packing& p, const AnalysedScene& scene,
-                        bool averaged, const AveragingReport& report, const std::vector<double>& field_at_profile) {
-  f.createGroup(rs::kAnalysis);
-  const auto attr = [&](const char* name, double v) { f.setAttribute(rs::kAnalysis, name, v); };
-  attr(rs::kAnalysisAspectRatio, r.mean_aspect_ratio);
-  attr(rs::kAnalysisBondNumber, scene.bond_number);
-  attr(rs::kAnalysisFriction, scene.friction);
-  f.setAttribute(rs::kAnalysis, rs::kAnalysisRods, static_cast<std::int64_t>(p.rodCount()));
-  f.setAttribute(rs::kAnalysis, rs::kAnalysisSeed, scene.seed);
-  attr(rs::kAnalysisYMax, r.y_max);
-  attr(rs::kAnalysisBoxWidth, p.box_width);
-  attr(rs::kAnalysisBulkFraction, r.bulk_fraction);
-  attr(rs::kAnalysisBulkX0, r.bulk.x0);
-  attr(rs::kAnalysisBulkY0, r.bulk.y0);
-  attr(rs::kAnalysisBulkX1, r.bulk.x1);
-  attr(rs::kAnalysisBulkY1, r.bulk.y1);
-  attr(rs::kAnalysisStressUnit, analysis::stressUnit(p));
-  // 0: the instantaneous /final state; otherwise the Hann-weighted window that was averaged.
-  attr(rs::kAnalysisAverageSeconds, averaged ? report.seconds : 0.0);
-  if (averaged) {
-    f.setAttribute(rs::kAnalysis, rs::kAnalysisAverageSteps, static_cast<std::int64_t>(report.steps));
-    f.setAttribute(rs::kAnalysis, rs::kAnalysisAverageWindows, static_cast<std::int64_t>(report.windows));
-    attr(rs::kAnalysisAverageTotalSeconds, report.total_seconds);
-    attr(rs::kAnalysisAverageDisplacementMedian, report.displacement_median);
-    attr(rs::kAnalysisAverageKeStart, report.ke_start);
-    attr(rs::kAnalysisAverageKeEnd, report.ke_end);
-    attr(rs::kAnalysisForceResidualMedian, report.residual_median);
-    attr(rs::kAnalysisForceResidualInstantaneousMedian, report.residual_start_median);
-    attr(rs::kAnalysisForceResidualP90, report.residual_p90);
-  }
-  const auto fitAttributes = [&](const std::string& prefix, const analysis::JanssenFit& fit) {
-    attr((prefix + rs::kFitSigmaM).c_str(), fit.sigma_m);
-    attr((prefix + rs::kFitSigmaMError).c_str(), fit.sigma_m_error);
-    attr((prefix + rs::kFitHS).c_str(), fit.h_s);
-    attr((prefix + rs::kFitHSError).c_str(), fit.h_s_error);
-    f.setAttribute(rs::kAnalysis, prefix + rs::kFitConverged, static_cast<std::int64_t>(fit.converged));
-    f.setAttribute(rs::kAnalysis, prefix + rs::kFitPoints, static_cast<std::int64_t>(fit.points));
-  };
-  fitAttributes(rs::kJanssenPrefix, r.janssen);
-  fitAttributes(rs::kJanssenLoadPrefix, r.janssen_load);
-  f.write(schemaPath(rs::kAnalysis, rs::kDensityHeight), r.density.y_centre);
-  f.write(schemaPath(rs::kAnalysis, rs::kDensityFraction), r.density.fraction);
-  f.write(schemaPath(rs::kAnalysis, rs::kOrientationTheta), r.orientation.centre);
-  f.write(schemaPath(rs::kAnalysis, rs::kOrientationDensity), r.orientation.density);
-  f.write(schemaPath(rs::kAnalysis, rs::kCorrelationR), r.q.r);
-  f.write(schemaPath(rs::kAnalysis, rs::kCorrelationQ), r.q.q);
-  f.write(schemaPath(rs::kAnalysis, rs::kCorrelationPairs), reals(r.q.pairs));
-  f.write(schemaPath(rs::kAnalysis, rs::kPrincipalPhi), r.principal_direction.centre);
-  f.write(schemaPath(rs::kAnalysis, rs::kPrincipalDensity), r.principal_direction.density);
-  f.write(schemaPath(rs::kAnalysis, rs::kPressureDepth), r.pressure.depth);
-  f.write(schemaPath(rs::kAnalysis, rs::kPressurePressure), r.pressure.pressure);
-  f.write(schemaPath(rs::kAnalysis, rs::kPressureRods), reals(r.pressure.rods));
-  f.write(schemaPath(rs::kAnalysis, rs::kPressureField), field_at_profile);
-  f.write(schemaPath(rs::kAnalysis, rs::kLoadDepth), r.load.depth);
-  f.write(schemaPath(rs::kAnalysis, rs::kLoadVerticalStress), r.load.vertical_stress);
-  f.write(schemaPath(rs::kAnalysis, rs::kLoadWeight), r.load.weight);
-  f.write(schemaPath(rs::kAnalysis, rs::kLoadWallSupport), r.load.wall_support);
-  f.write(schemaPath(rs::kAnalysis, rs::kLoadRodsAbove), reals(r.load.rods_above));
-  f.write(schemaPath(rs::kAnalysis, rs::kWallDepth), r.load.band_depth);
-  f.write(schemaPath(rs::kAnalysis, rs::kWallNormalStress), r.load.wall_normal_stress);
-  f.write(schemaPath(rs::kAnalysis, rs::kWallShearStress), r.load.wall_shear_stress);
-  std::vector<double> sigma, major, minor, phi;
+JanssenFitRecord fitRecord(const analysis::JanssenFit& fit) {
+  return {fit.sigma_m, fit.sigma_m_error, fit.h_s, fit.h_s_error, fit.converged, fit.points};
+}
+
+// The /analysis record (docs/output.md) of one analysis; `report` is empty when not averaged.
+AnalysisRecord recordOf(const analysis::AnalysisResult& r, const Packing& p, const AnalysedScene& scene,
+                        const AveragingReport& report, const std::vector<double>& field_at_profile) {
+  AnalysisRecord a;
+  a.aspect_ratio = r.mean_aspect_ratio;
+  a.bond_number = scene.bond_number;
+  a.friction = scene.friction;
+  a.rods = p.rodCount();
+  a.seed = scene.seed;
+  a.y_max = r.y_max;
+  a.box_width = p.box_width;
+  a.bulk_fraction = r.bulk_fraction;
+  a.bulk_x0 = r.bulk.x0;
+  a.bulk_y0 = r.bulk.y0;
+  a.bulk_x1 = r.bulk.x1;
+  a.bulk_y1 = r.bulk.y1;
+  a.stress_unit = analysis::stressUnit(p);
+  a.averaging = report;
+  a.janssen = fitRecord(r.janssen);
+  a.janssen_load = fitRecord(r.janssen_load);
+  a.density_height = r.density.y_centre;
+  a.density_fraction = r.density.fraction;
+  a.orientation_theta = r.orientation.centre;
+  a.orientation_density = r.orientation.density;
+  a.correlation_r = r.q.r;
+  a.correlation_q = r.q.q;
+  a.correlation_pairs = reals(r.q.pairs);
+  a.principal_phi = r.principal_direction.centre;
+  a.principal_density = r.principal_direction.density;
+  a.pressure_depth = r.pressure.depth;
+  a.pressure_pressure = r.pressure.pressure;
+  a.pressure_rods = reals(r.pressure.rods);
+  a.pressure_field = field_at_profile;
+  a.load_depth = r.load.depth;
+  a.load_vertical_stress = r.load.vertical_stress;
+  a.load_weight = r.load.weight;
+  a.load_wall_support = r.load.wall_support;
+  a.load_rods_above = reals(r.load.rods_above);
+  a.wall_depth = r.load.band_depth;
+  a.wall_normal_stress = r.load.wall_normal_stress;
+  a.wall_shear_stress = r.load.wall_shear_stress;
   for (std::size_t i = 0; i < r.particle_stress.sigma.size(); ++i) {
     const analysis::Tensor2& t = r.particle_stress.sigma[i];
-    sigma.insert(sigma.end(), {t(0, 0), t(0, 1), t(1, 0), t(1, 1)});
-    major.push_back(r.particle_stress.principal[i].major);
-    minor.push_back(r.particle_stress.principal[i].minor);
-    phi.push_back(r.particle_stress.principal[i].phi);
+    a.particle_stress_sigma.insert(a.particle_stress_sigma.end(), {t(0, 0), t(0, 1), t(1, 0), t(1, 1)});
+    a.particle_stress_major.push_back(r.particle_stress.principal[i].major);
+    a.particle_stress_minor.push_back(r.particle_stress.principal[i].minor);
+    a.particle_stress_phi.push_back(r.particle_stress.principal[i].phi);
   }
-  f.write(schemaPath(rs::kAnalysis, rs::kParticleStressSigma), sigma, 4);
-  f.write(schemaPath(rs::kAnalysis, rs::kParticleStressMajor), major);
-  f.write(schemaPath(rs::kAnalysis, rs::kParticleStressMinor), minor);
-  f.write(schemaPath(rs::kAnalysis, rs::kParticleStressPhi), phi);
+  return a;
 }
 
 // The analysis as CSV files in `dir` (docs/output.md).
-void writeAnalysisCsvs(const std::string& dir, const analysis::AnalysisResult& r, const AnalyzeSummary& s,
-                       const AveragingReport& report, const std::vector<double>& field_at_profile) {
-  writeCsv(dir + "/density.csv", {"height_over_ymax", "area_fraction"}, {r.density.y_centre, r.density.fraction});
-  writeCsv(dir + "/orientation.csv", {"theta", "f"}, {r.orientation.centre, r.orientation.density});
-  writeCsv(dir + "/correlation.csv", {"r", "Q", "pairs"}, {r.q.r, r.q.q, reals(r.q.pairs)});
-  writeCsv(dir + "/principal.csv", {"phi", "P"}, {r.principal_direction.centre, r.principal_direction.density});
+void writeAnalysisCsvs(const std::string& dir, const AnalysisRecord& a) {
+  writeCsv(dir + "/density.csv", {"height_over_ymax", "area_fraction"}, {a.density_height, a.density_fraction});
+  writeCsv(dir + "/orientation.csv", {"theta", "f"}, {a.orientation_theta, a.orientation_density});
+  writeCsv(dir + "/correlation.csv", {"r", "Q", "pairs"}, {a.correlation_r, a.correlation_q, a.correlation_pairs});
+  writeCsv(dir + "/principal.csv", {"phi", "P"}, {a.principal_phi, a.principal_density});
   writeCsv(dir + "/pressure.csv", {"depth_over_W", "pressure_rve", "rods", "pressure_field"},
-           {r.pressure.depth, r.pressure.pressure, reals(r.pressure.rods), field_at_profile});
+           {a.pressure_depth, a.pressure_pressure, a.pressure_rods, a.pressure_field});
   writeCsv(dir + "/load.csv", {"depth_over_W", "vertical_stress", "weight", "wall_support", "rods_above"},
-           {r.load.depth, r.load.vertical_stress, r.load.weight, r.load.wall_support, reals(r.load.rods_above)});
+           {a.load_depth, a.load_vertical_stress, a.load_weight, a.load_wall_support, a.load_rods_above});
   writeCsv(dir + "/wall.csv", {"depth_over_W", "wall_normal_stress", "wall_shear_stress"},
-           {r.load.band_depth, r.load.wall_normal_stress, r.load.wall_shear_stress});
+           {a.wall_depth, a.wall_normal_stress, a.wall_shear_stress});
   writeCsv(dir + "/summary.csv",
            {"aspect_ratio", "bond_number", "rods", "bulk_fraction", "sigma_m", "sigma_m_error", "h_s_over_W",
             "h_s_error", "janssen_converged", "load_sigma_m", "load_sigma_m_error", "load_h_s_over_W",
             "load_h_s_error", "load_janssen_converged", "average_seconds", "force_residual_median"},
-           {{s.aspect_ratio}, {s.bond_number}, {double(s.rods)}, {s.bulk_fraction}, {r.janssen.sigma_m},
-            {r.janssen.sigma_m_error}, {r.janssen.h_s}, {r.janssen.h_s_error}, {double(r.janssen.converged)},
-            {r.janssen_load.sigma_m}, {r.janssen_load.sigma_m_error}, {r.janssen_load.h_s},
-            {r.janssen_load.h_s_error}, {double(r.janssen_load.converged)},
-            {s.averaged ? report.seconds : 0.0}, {s.averaged ? report.residual_median : NAN}});
+           {{a.aspect_ratio}, {a.bond_number}, {double(a.rods)}, {a.bulk_fraction}, {a.janssen.sigma_m},
+            {a.janssen.sigma_m_error}, {a.janssen.h_s}, {a.janssen.h_s_error}, {double(a.janssen.converged)},
+            {a.janssen_load.sigma_m}, {a.janssen_load.sigma_m_error}, {a.janssen_load.h_s},
+            {a.janssen_load.h_s_error}, {double(a.janssen_load.converged)},
+            {a.averaging.seconds}, {a.averaged() ? a.averaging.residual_median : NAN}});
 }
 
 }  // namespace
@@ -460,36 +439,27 @@ AnalyzeSummary analyzeRunFile(const std::string& path, const analysis::AnalysisO
     if (const Settlement st = readSettlement(*f); !st.settled) not_settled = st.describe();
   }
   AveragingReport report;
-  const bool averaged = averaging.stored || averaging.seconds > 0;
   const Packing p = packingToAnalyse(path, averaging, report);
 
   const analysis::AnalysisResult r = analysis::analyzePacking(p, options);
-  const std::vector<double> field_at_profile = fieldAtProfile(r, p);
-  const AnalysedScene scene = analysedScene(path);
+  AnalyzeSummary s;
+  static_cast<AnalysisRecord&>(s) = recordOf(r, p, analysedScene(path), report, fieldAtProfile(r, p));
   const std::uint64_t bytes = 8 * (12 * std::uint64_t(p.rodCount()) + 64 * std::uint64_t(r.q.r.size())) + 262144;
-  const auto write = [&](h5::File& f) { writeAnalysisGroup(f, r, p, scene, averaged, report, field_at_profile); };
   // The previous analysis (or none) stays until this one is complete and checked.
   requireRoomToRewrite(path, bytes);
   throwIfStopRequested("before writing /analysis");
-  RunFile::rewriteGroups(path, {rs::kAnalysis}, write, [&](const h5::File& f) {
-    if (f.attributeInt(rs::kAnalysis, rs::kAnalysisRods) != p.rodCount() ||
-        f.length(schemaPath(rs::kAnalysis, rs::kParticleStressPhi)) != r.particle_stress.sigma.size())
-      throw std::runtime_error("the new /analysis did not read back whole");
-  });
+  RunFile::rewriteGroups(path, {rs::kAnalysis}, [&](h5::File& f) { writeAnalysisRecord(f, s); },
+                         [&](const h5::File& f) {
+                           if (f.attributeInt(rs::kAnalysis, rs::kAnalysisRods) != p.rodCount() ||
+                               f.length(schemaPath(rs::kAnalysis, rs::kParticleStressPhi)) !=
+                                   r.particle_stress.sigma.size())
+                             throw std::runtime_error("the new /analysis did not read back whole");
+                         });
 
-  AnalyzeSummary s;
-  s.aspect_ratio = r.mean_aspect_ratio;
-  s.bond_number = scene.bond_number;
-  s.rods = p.rodCount();
-  s.bulk_fraction = r.bulk_fraction;
-  s.janssen = r.janssen;
-  s.janssen_load = r.janssen_load;
-  s.averaged = averaged;
-  s.averaging = report;
   s.not_settled = not_settled;
   s.csv_dir = (std::filesystem::path(path).parent_path() / "analysis").string();
   std::filesystem::create_directories(s.csv_dir);
-  writeAnalysisCsvs(s.csv_dir, r, s, report, field_at_profile);
+  writeAnalysisCsvs(s.csv_dir, s);
   return s;
 }
 

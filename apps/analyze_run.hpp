@@ -4,6 +4,7 @@
 // docs/analysis.md).
 #include <string>
 
+#include "analysis_record.hpp"
 #include "analyze.hpp"
 #include "averaged_packing.hpp"
 
@@ -28,15 +29,10 @@ struct AveragingRequest {
 // Parses the --average / campaign value: "auto", "stored" or seconds >= 0; throws ConfigError.
 AveragingRequest parseAveraging(const std::string& text, int threads);
 
-struct AnalyzeSummary {
-  double aspect_ratio = 0, bond_number = 0;
-  int rods = 0;
-  double bulk_fraction = 0;
-  analysis::JanssenFit janssen;  // h_s in units of W
-  analysis::JanssenFit janssen_load;  // the fit of the vertical load profile (load_profile.hpp)
+// What one analysis measured (as written to /analysis), where its CSV files went, and whether
+// the run had settled.
+struct AnalyzeSummary : AnalysisRecord {
   std::string csv_dir;
-  bool averaged = false;
-  AveragingReport averaging;  // when averaged
   // Empty for a settled run; else /final's settlement ("not settled: 661 rods in flight, ..."):
   // the measurements describe a deposit still in motion.
   std::string not_settled;

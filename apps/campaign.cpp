@@ -48,7 +48,7 @@ struct Running {
   Clock::time_point start;
 };
 
-void printPlan(const Campaign& c, const std::vector<PlannedRun>& plan) {
+void printPlan(const CampaignSpec& c, const std::vector<PlannedRun>& plan) {
   std::printf("campaign %s: %zu runs (%zu aspect ratios x %zu Bond numbers x %zu seeds), %d at once, "
               "%d thread(s) each -> %s\n",
               c.name.c_str(), plan.size(), c.aspect_ratios.size(), c.bond_numbers.size(), c.seeds.size(),
@@ -65,7 +65,7 @@ void printPlan(const Campaign& c, const std::vector<PlannedRun>& plan) {
 }  // namespace
 
 int runCampaign(const std::string& campaign_toml, const std::string& rods, const CampaignOptions& o) {
-  const Campaign c = loadCampaign(campaign_toml);
+  const CampaignSpec c = loadCampaign(campaign_toml);
   if (o.dry_run) {
     printPlan(c, planCampaign(c, rods, o.reanalyze));
     return 0;
@@ -178,7 +178,7 @@ int runCampaign(const std::string& campaign_toml, const std::string& rods, const
 // One run in the foreground (a Slurm task), and the summary alone (the job after the array)
 // ---------------------------------------------------------------------------------------------
 int runCampaignRun(const std::string& campaign_toml, const std::string& run_name, const std::string& rods) {
-  const Campaign c = loadCampaign(campaign_toml);
+  const CampaignSpec c = loadCampaign(campaign_toml);
   // Only this run's folder is read: the other tasks' live run files are not to be touched.
   PlannedRun r = planOneRun(c, run_name, rods);
   fs::create_directories(r.dir);
@@ -232,7 +232,7 @@ int runCampaignRun(const std::string& campaign_toml, const std::string& run_name
 }
 
 int summarizeCampaign(const std::string& campaign_toml, const std::string& rods) {
-  const Campaign c = loadCampaign(campaign_toml);
+  const CampaignSpec c = loadCampaign(campaign_toml);
   fs::create_directories(c.out);
   const RunLock lock(c.out, "campaign --summary");
   const std::vector<PlannedRun> plan = planCampaign(c, rods);

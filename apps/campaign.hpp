@@ -8,36 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "averaged_packing.hpp"
-#include "scene_config.hpp"
+#include "campaign_spec.hpp"
 
 namespace rods {
-
-// A parsed and validated campaign file (format in examples/campaign_reduced.toml).
-struct Campaign {
-  std::string source;  // file name, for messages
-  std::string name;
-  std::string out;     // campaign folder (relative paths: to the current folder)
-  std::vector<double> aspect_ratios, bond_numbers;
-  std::vector<std::int64_t> seeds;
-  int parallel_runs = 1;    // children at once
-  int threads_per_run = 1;  // --threads of each child (0: all cores)
-  std::string average = "auto";  // rods analyze --average of each finished run: "auto" or seconds
-  std::vector<std::string> scene_sets;  // "section.key=value" (TOML value), applied to every run
-};
-
-// Throws ConfigError naming the file, the key, the value and what is allowed; every run's scene
-// is checked as `rods deposit` would check it.
-Campaign parseCampaign(const std::string& toml_text, const std::string& source_name);
-Campaign loadCampaign(const std::string& path);
-
-// A grid point: the --set values of its `rods deposit`, its scene (built exactly as that command
-// line builds it) and its folder name d<d>_bo<Bo>_seed<s>.
-std::vector<std::string> gridSets(double d, double bo, std::int64_t seed);
-SceneConfig runScene(const Campaign& c, double d, double bo, std::int64_t seed);
-std::string runName(double d, double bo, std::int64_t seed);
-// Short form of a grid value: 2, 2.5, 0, 500, 1e3, 2.5e4 (folder names, the summary).
-std::string compactNumber(double x);
 
 // What a run folder holds now, hence what the campaign does with it.
 enum class RunState {
@@ -61,12 +34,12 @@ struct PlannedRun {
 // The runs in grid order (d, then Bo, then seed), with their state read from disk. With
 // `reanalyze`, finished and analysed runs are analysed again (after an upgrade of the analysis):
 // from their stored averaged packing (`--average stored`) where they have one, else as new.
-std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods_executable, bool reanalyze = false);
+std::vector<PlannedRun> planCampaign(const CampaignSpec& c, const std::string& rods_executable, bool reanalyze = false);
 
 // The runs' names in plan order, and the plan of one run by name (a ConfigError listing the
 // campaign's runs when it has none of that name); only that run's folder is read.
-std::vector<std::string> runNames(const Campaign& c);
-PlannedRun planOneRun(const Campaign& c, const std::string& name, const std::string& rods_executable);
+std::vector<std::string> runNames(const CampaignSpec& c);
+PlannedRun planOneRun(const CampaignSpec& c, const std::string& name, const std::string& rods_executable);
 
 struct CampaignOptions {
   bool quiet = false;    // no per-run progress lines (the final report is still printed)

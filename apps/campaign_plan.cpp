@@ -45,7 +45,7 @@ void checkSameScene(const std::string& run_file, const SceneConfig& planned, con
 namespace {
 
 // One grid point's run: its folder's state and the commands that carry it on.
-PlannedRun planRun(const Campaign& c, double d, double bo, std::int64_t seed, const std::string& rods,
+PlannedRun planRun(const CampaignSpec& c, double d, double bo, std::int64_t seed, const std::string& rods,
                    bool reanalyze) {
   const std::string threads = std::to_string(c.threads_per_run);
   PlannedRun r;
@@ -75,10 +75,10 @@ PlannedRun planRun(const Campaign& c, double d, double bo, std::int64_t seed, co
       if (changeableOnResume(a.substr(0, a.find('=')))) r.simulate.insert(r.simulate.end(), {"--set", a});
     r.simulate.insert(r.simulate.end(), {"--threads", threads, "--quiet"});
   }
-  std::string average = c.average;
+  std::string average = c.average.argument();
   if (reanalyze && r.state == RunState::Done) {
     r.state = RunState::Analyze;
-    if (c.average != "0" && runFileHasGroup(run_file, rs::kAveragedPacking)) average = "stored";
+    if (!c.average.none() && runFileHasGroup(run_file, rs::kAveragedPacking)) average = "stored";
   }
   if (r.state != RunState::Done) r.analyze = {rods, "analyze", run_file, "--average", average, "--threads", threads};
   return r;
@@ -86,7 +86,7 @@ PlannedRun planRun(const Campaign& c, double d, double bo, std::int64_t seed, co
 
 }  // namespace
 
-std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods, bool reanalyze) {
+std::vector<PlannedRun> planCampaign(const CampaignSpec& c, const std::string& rods, bool reanalyze) {
   std::vector<PlannedRun> plan;
   for (double d : c.aspect_ratios)
     for (double bo : c.bond_numbers)
@@ -94,7 +94,7 @@ std::vector<PlannedRun> planCampaign(const Campaign& c, const std::string& rods,
   return plan;
 }
 
-std::vector<std::string> runNames(const Campaign& c) {
+std::vector<std::string> runNames(const CampaignSpec& c) {
   std::vector<std::string> names;
   for (double d : c.aspect_ratios)
     for (double bo : c.bond_numbers)
@@ -102,7 +102,7 @@ std::vector<std::string> runNames(const Campaign& c) {
   return names;
 }
 
-PlannedRun planOneRun(const Campaign& c, const std::string& name, const std::string& rods) {
+PlannedRun planOneRun(const CampaignSpec& c, const std::string& name, const std::string& rods) {
   for (double d : c.aspect_ratios)
     for (double bo : c.bond_numbers)
       for (std::int64_t seed : c.seeds)

@@ -1,6 +1,7 @@
 #pragma once
-// The campaign's report: OUT/summary.csv and OUT/summary.md from the analysed runs, and the
-// figures (apps/figures/make_all.py).
+// The campaign's report: OUT/summary.csv (one line per run, from its /analysis record) and
+// OUT/summary.md (what ran, then the seed-averaged table of apps/figures/campaign_table.py), and
+// the figures (apps/figures/make_all.py).
 #include <string>
 #include <vector>
 
@@ -14,9 +15,9 @@ std::string clockTime(double seconds);
 
 // summary.csv, summary.md and the figures of every analysed run (this time's and earlier ones');
 // `campaign_wall` is NAN where the runs were not this process's children (a Slurm array). Returns
-// the runs summarised; an unreadable analysis is added to `failed`, make_all.py's exit code put
-// in `figures`.
-std::size_t writeSummary(const Campaign& c, const std::vector<PlannedRun>& plan, double campaign_wall,
+// the runs summarised; an unreadable analysis is added to `failed`, the exit code of the table
+// (apps/figures/campaign_table.py) or figure (make_all.py) script that failed put in `figures`.
+std::size_t writeSummary(const CampaignSpec& c, const std::vector<PlannedRun>& plan, double campaign_wall,
                          const SignalScope& signals, int& stop_signal, std::vector<std::string>& failed,
                          int& figures);
 

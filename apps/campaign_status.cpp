@@ -131,7 +131,7 @@ std::string thisHost() {
 }  // namespace
 
 int printCampaignStatus(const std::string& campaign_toml) {
-  const Campaign c = loadCampaign(campaign_toml);
+  const CampaignSpec c = loadCampaign(campaign_toml);
   const std::vector<std::string> names = runNames(c);
   const std::string array_job = lastArrayJob((fs::path(c.out) / "slurm" / "jobs.txt").string());
 

@@ -85,7 +85,7 @@ void checkSbatchOption(const std::string& opt) {
 
 }  // namespace
 
-SlurmScripts slurmScripts(const Campaign& c, const std::vector<PlannedRun>& plan, const std::string& rods,
+SlurmScripts slurmScripts(const CampaignSpec& c, const std::vector<PlannedRun>& plan, const std::string& rods,
                           const std::string& campaign_file, const std::string& work_dir, const SlurmOptions& o) {
   if (o.signal_seconds < 1 || o.signal_seconds > 65535)
     throw ConfigError("--signal-before " + std::to_string(o.signal_seconds) +
@@ -188,7 +188,7 @@ SlurmScripts slurmScripts(const Campaign& c, const std::vector<PlannedRun>& plan
 }
 
 int launchOnSlurm(const std::string& campaign_toml, const std::string& rods, const SlurmOptions& o, bool submit) {
-  const Campaign c = loadCampaign(campaign_toml);
+  const CampaignSpec c = loadCampaign(campaign_toml);
   const std::vector<PlannedRun> plan = planCampaign(c, rods);
   const std::string work_dir = fs::current_path().string();
   const SlurmScripts s = slurmScripts(c, plan, rods, fs::absolute(campaign_toml).lexically_normal().string(),

@@ -31,7 +31,7 @@ struct SlurmScripts {
 // The scripts' text for `plan` (runs that are done are left out of the array). `rods`,
 // `campaign_file` and `work_dir` (where the campaign's relative paths start) are absolute.
 // Throws ConfigError for an sbatch option that is malformed or one the launcher sets itself.
-SlurmScripts slurmScripts(const Campaign& c, const std::vector<PlannedRun>& plan, const std::string& rods,
+SlurmScripts slurmScripts(const CampaignSpec& c, const std::vector<PlannedRun>& plan, const std::string& rods,
                           const std::string& campaign_file, const std::string& work_dir, const SlurmOptions& o);
 
 // Slurm's --array list of indices in increasing order: {0,1,2,5,7,8} -> "0-2,5,7-8".

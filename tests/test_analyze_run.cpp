@@ -76,7 +76,7 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
   analysis::AnalysisOptions fine;  // the pile is a few rod widths high: load lines every 0.3 w
   fine.load_line_spacing_in_d = 0.1;
   const AnalyzeSummary avg = analyzeRunFile(r.run_file, fine, parseAveraging("auto", 2));
-  CHECK(avg.averaged);
+  CHECK(avg.averaged());
   CHECK(avg.averaging.residual_median < kAveragingTolerance);
   CHECK(avg.averaging.displacement_median < 1e-2);
   CHECK(avg.rods == 40);
@@ -110,7 +110,7 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
   // checkpoints gone it still works and gives the same numbers.
   std::filesystem::remove_all(dir + "/checkpoints");
   const AnalyzeSummary again = analyzeRunFile(r.run_file, fine, parseAveraging("stored", 2));
-  CHECK(again.averaged);
+  CHECK(again.averaged());
   CHECK(again.bulk_fraction == avg.bulk_fraction);
   CHECK(again.averaging.residual_median == avg.averaging.residual_median);
   CHECK(again.averaging.seconds == avg.averaging.seconds);

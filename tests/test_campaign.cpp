@@ -31,7 +31,7 @@ feed.drop_height = 1.0
 "feed.mode" = "drop"
 )";
 
-Campaign parse(const std::string& text) { return parseCampaign(text, "c.toml"); }
+CampaignSpec parse(const std::string& text) { return parseCampaign(text, "c.toml"); }
 
 // kGood with one line replaced (or added when `from` is empty).
 std::string edit(const std::string& from, const std::string& to) {
@@ -60,7 +60,7 @@ fs::path scratch(const std::string& name) {
 }  // namespace
 
 TEST_CASE("a campaign file is read with its grid and scene keys", "[campaign]") {
-  const Campaign c = parse(kGood);
+  const CampaignSpec c = parse(kGood);
   CHECK(c.name == "t");
   CHECK(c.out == "OUTDIR");
   CHECK(c.aspect_ratios == std::vector<double>{2.0, 5.0});
@@ -68,7 +68,7 @@ TEST_CASE("a campaign file is read with its grid and scene keys", "[campaign]") 
   CHECK(c.seeds == std::vector<std::int64_t>{1, 2});
   CHECK(c.parallel_runs == 2);
   CHECK(c.threads_per_run == 1);
-  CHECK(c.average == "auto");
+  CHECK(c.average.automatic);
   // Quoted dotted keys and subtables alike (in key order); floats stay floats.
   CHECK(c.scene_sets == std::vector<std::string>{"feed.drop_height=1.0", "feed.mode=\"drop\"", "particles.count=300"});
 }
@@ -89,8 +89,8 @@ TEST_CASE("bad campaign files are refused naming the key, the value and what is 
              Contains("campaign.average_seconds = -0.1") && Contains("0: none"));
   CHECK_THAT(errorOf(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = \"often\"")),
              Contains("campaign.average_seconds = 'often'") && Contains("\"auto\""));
-  CHECK(parseCampaign(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = 0"), "t").average == "0.0");
-  CHECK(parseCampaign(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = 0.5"), "t").average == "0.5");
+  CHECK(parseCampaign(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = 0"), "t").average.argument() == "0.0");
+  CHECK(parseCampaign(edit("threads_per_run = 1", "threads_per_run = 1\naverage_seconds = 0.5"), "t").average.argument() == "0.5");
   CHECK_THAT(errorOf(edit("seeds = [1, 2]", "seeds = [1, 1]")), Contains("campaign.seeds") && Contains("twice"));
   CHECK_THAT(errorOf(edit("seeds = [1, 2]", "seeds = [1.5]")), Contains("campaign.seeds") && Contains("1.5"));
   CHECK_THAT(errorOf(edit("aspect_ratios = [2.0, 5]", "aspect_ratios = [0.5]")),
@@ -123,7 +123,7 @@ TEST_CASE("bad scene keys are refused as rods deposit would refuse them", "[camp
 
 TEST_CASE("the plan lists every run folder with its commands", "[campaign]") {
   const fs::path out = scratch("plan");
-  const Campaign c = parse(edit("OUTDIR", out.string()));
+  const CampaignSpec c = parse(edit("OUTDIR", out.string()));
   const std::vector<PlannedRun> plan = planCampaign(c, "/x/rods");
   REQUIRE(plan.size() == 8);
   std::vector<std::string> names;
@@ -164,7 +164,7 @@ TEST_CASE("a dry run prints the plan and creates nothing", "[campaign]") {
 
 TEST_CASE("the plan follows what each run folder holds", "[campaign]") {
   const fs::path out = scratch("state");
-  const Campaign c = parse(edit("OUTDIR", out.string()));
+  const CampaignSpec c = parse(edit("OUTDIR", out.string()));
   // d2_bo0_seed1: checkpoints only (interrupted) -> resume, with the campaign's changeable keys.
   fs::create_directories(out / "d2_bo0_seed1" / "checkpoints");
   std::ofstream(out / "d2_bo0_seed1" / "checkpoints" / "step_000000001000.h5") << "x";
@@ -206,12 +206,16 @@ TEST_CASE("the plan follows what each run folder holds", "[campaign]") {
     CHECK(again[0].state == RunState::Resume);
     h5::File((out / "d2_bo1e4_seed1" / "run.h5").string(), h5::File::ReadWrite).createGroup("/averaged_packing");
     CHECK(planCampaign(c, "/x/rods", true)[2].analyze[4] == "stored");
+    // With no averaging asked for, /final is analysed again as it is, not the stored average.
+    CampaignSpec at_rest = c;
+    at_rest.average = CampaignAveraging{false, 0.0};
+    CHECK(planCampaign(at_rest, "/x/rods", true)[2].analyze[4] == "0.0");
     CHECK(planCampaign(c, "/x/rods")[2].state == RunState::Done);
   }
 
   // A folder holding a run of another scene is refused, not skipped.
   std::string text = edit("\"particles.count\" = 300", "\"particles.count\" = 500");
-  const Campaign bigger = parse(text.replace(text.find("OUTDIR"), 6, out.string()));
+  const CampaignSpec bigger = parse(text.replace(text.find("OUTDIR"), 6, out.string()));
   CHECK_THROWS_WITH(planCampaign(bigger, "/x/rods"),
                     Contains("d2_bo0_seed2") && Contains("particles.count: 300 -> 500"));
   fs::remove_all(out);
@@ -222,7 +226,7 @@ TEST_CASE("the shipped campaign files parse", "[campaign]") {
   const std::string src = RODS_SOURCE_DIR;
   CHECK(loadCampaign(src + "/examples/campaign_paper.toml").aspect_ratios.size() == 4);
   CHECK(loadCampaign(src + "/examples/campaign_reduced.toml").seeds.size() == 2);
-  const Campaign tiny = loadCampaign(src + "/tests/data/campaign_tiny.toml");
+  const CampaignSpec tiny = loadCampaign(src + "/tests/data/campaign_tiny.toml");
   CHECK(tiny.aspect_ratios.size() * tiny.bond_numbers.size() * tiny.seeds.size() == 2);
 }
 #endif

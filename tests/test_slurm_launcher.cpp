@@ -84,7 +84,7 @@ TEST_CASE("the array script has a task per run still to do, the time limit signa
   const fs::path dir = test::scratchDir("rods_test_slurm_plan");
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const Campaign c = parseCampaign(campaignText((dir / "out").string()), "grid.toml");
+  const CampaignSpec c = parseCampaign(campaignText((dir / "out").string()), "grid.toml");
   // d2_bo1e4_seed1 (index 2) is finished and analysed: it is left out of the array.
   {
     const fs::path run = dir / "out" / "d2_bo1e4_seed1";
@@ -140,7 +140,7 @@ TEST_CASE("the array script has a task per run still to do, the time limit signa
 }
 
 TEST_CASE("paths with spaces, quotes and % are quoted for bash and for sbatch", "[slurm]") {
-  const Campaign c = parseCampaign(campaignText("out 1", 0), "grid.toml");
+  const CampaignSpec c = parseCampaign(campaignText("out 1", 0), "grid.toml");
   const std::vector<PlannedRun> plan = planCampaign(c, "/x/rods");  // "out 1" does not exist: all new
   const SlurmScripts s = slurmScripts(c, plan, "/opt/my rods/rods", "/home/it's me/100% grid.toml",
                                       "/home/it's me", SlurmOptions());
@@ -160,13 +160,13 @@ TEST_CASE("paths with spaces, quotes and % are quoted for bash and for sbatch", 
   CHECK(bashAccepts(s.submit_text, scratch / "s.sh"));
   fs::remove_all(scratch);
   // A literal % in an #SBATCH path is %% (Slurm's file name patterns).
-  const Campaign pc = parseCampaign(campaignText("100%"), "grid.toml");
+  const CampaignSpec pc = parseCampaign(campaignText("100%"), "grid.toml");
   CHECK_THAT(slurmScripts(pc, planCampaign(pc, "/x/rods"), "/x/rods", "/w/c.toml", "/w", {}).array_text,
              Contains("#SBATCH --output=\"/w/100%%/slurm/task_%a.out\"\n"));
 }
 
 TEST_CASE("bad sbatch options and signal times are refused naming them", "[slurm]") {
-  const Campaign c = parseCampaign(campaignText("out"), "grid.toml");
+  const CampaignSpec c = parseCampaign(campaignText("out"), "grid.toml");
   const std::vector<PlannedRun> plan = planCampaign(c, "/x/rods");
   const auto errorOf = [&](const std::vector<std::string>& opts, int seconds = 300) -> std::string {
     SlurmOptions o;
@@ -210,7 +210,7 @@ TEST_CASE("the array script checkpoints and requeues on the time limit signal, a
         "sleep 1  # a checkpoint being written: a second TERM would show in the log\n"
         "exit 143\n",
         true);
-  const Campaign c = parseCampaign(campaignText((dir / "out").string()), "grid.toml");
+  const CampaignSpec c = parseCampaign(campaignText((dir / "out").string()), "grid.toml");
   const SlurmScripts s = slurmScripts(c, planCampaign(c, "/x/rods"), (dir / "fake rods").string(),
                                       (dir / "grid.toml").string(), dir.string(), SlurmOptions());
   write(dir / "array.sh", s.array_text);

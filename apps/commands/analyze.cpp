@@ -11,15 +11,6 @@ namespace rods {
 
 namespace {
 
-// "sigma_m = .. +- .. rho g W, h_s/W = .. +- .." for a converged fit.
-std::string describe(const rods::analysis::JanssenFit& fit) {
-  if (!fit.converged) return "did not converge";
-  char b[160];
-  std::snprintf(b, sizeof b, "sigma_m = %.4g +- %.2g rho g W, h_s/W = %.3g +- %.2g", fit.sigma_m, fit.sigma_m_error,
-                fit.h_s, fit.h_s_error);
-  return b;
-}
-
 int analyze(const std::vector<std::string>& paths, const std::string& average, int threads) {
   rods::AveragingRequest request = rods::parseAveraging(average, threads);
   std::chrono::steady_clock::time_point started;  // of the run being analysed
@@ -45,7 +36,7 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
     if (!s.not_settled.empty())
       std::fprintf(stderr, "rods: warning: %s did not settle (%s): its measurements describe a deposit still in "
                    "motion\n", path.c_str(), s.not_settled.c_str());
-    if (s.averaged)
+    if (s.averaged())
       std::printf("  last window %g s (%llu steps; %d window(s), %g s simulated); KE/rod %.2e -> %.2e; force "
                   "balance, median over rods of |sum F + m g|: %.2g m g instantaneous, %.2g m g averaged (90th "
                   "percentile %.2g m g); rods moved %.2g w (median) from the final state\n",
@@ -53,10 +44,11 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
                   s.averaging.total_seconds, s.averaging.ke_start, s.averaging.ke_end,
                   s.averaging.residual_start_median, s.averaging.residual_median, s.averaging.residual_p90,
                   s.averaging.displacement_median);
-    std::printf("%s: %d rods, d = %g, Bo = %g: bulk area fraction %.4f; Janssen fit of the RVE pressure: %s; "
-                "of the vertical load: %s; wrote /analysis and %s/*.csv\n",
-                path.c_str(), s.rods, s.aspect_ratio, s.bond_number, s.bulk_fraction, describe(s.janssen).c_str(),
-                describe(s.janssen_load).c_str(), s.csv_dir.c_str());
+    std::printf("%s: %lld rods, d = %g, Bo = %g: %s; Janssen fit of the RVE pressure: %s; of the vertical load: "
+                "%s; wrote /analysis and %s/*.csv\n",
+                path.c_str(), static_cast<long long>(s.rods), s.aspect_ratio, s.bond_number,
+                rods::describeBulkFraction(s).c_str(), rods::describeFit(s.janssen).c_str(),
+                rods::describeFit(s.janssen_load).c_str(), s.csv_dir.c_str());
   }
   return 0;
 }

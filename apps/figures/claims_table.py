@@ -43,25 +43,9 @@ def measures(run):
     vertical = abs(phi - math.pi / 2) < math.radians(30)
     width = phi[1] - phi[0] if phi.size > 1 else math.pi
     m["p_vertical"] = float(np.sum(p[vertical]) * width)
-    conv = bool(run.attrs.get(rs.JANSSEN_PREFIX + rs.FIT_CONVERGED, 0))
-    m["sigma_m"] = run.attrs[rs.JANSSEN_PREFIX + rs.FIT_SIGMA_M] if conv else math.nan
-    m["h_s"] = run.attrs[rs.JANSSEN_PREFIX + rs.FIT_HS] if conv else math.nan
-    m["converged"] = conv
+    m["sigma_m"], m["h_s"], m["converged"] = common.janssen_fit(run, rs.JANSSEN_PREFIX)
     m["rods"] = int(run.attrs[rs.ANALYSIS_RODS])
     return m
-
-
-def plain_bo(bo):
-    return "0" if bo == 0 else f"{bo:.0e}".replace("e+0", "e").replace("e+", "e")
-
-
-def mean_sd(values):
-    v = np.array([x for x in values if np.isfinite(x)], dtype=float)
-    if v.size == 0:
-        return "n/a"
-    if v.size == 1:
-        return f"{v[0]:.3g}"
-    return f"{v.mean():.3g} ± {v.std(ddof=1):.2g}"
 
 
 def main(argv):
@@ -72,10 +56,10 @@ def main(argv):
             "f peak (deg from flat)", "Q first max", "Q max near r=d", "P(phi) vertical", "sigma_m", "h_s/W", "fits"]
     common.print_table_header(cols)
     for (d, bo, _), g in common.table_groups(runs, measures):
-        row = [common.fmt_num(d), plain_bo(bo), str(g[0]["rods"]), str(len(g))]
+        row = [common.fmt_num(d), common.plain_bo(bo), str(g[0]["rods"]), str(len(g))]
         for key in ("phi", "profile_spread", "f_flat", "f_stand", "theta_peak", "q_first", "q_near_d",
                     "p_vertical", "sigma_m", "h_s"):
-            row.append(mean_sd([m[key] for m in g]))
+            row.append(common.mean_sd([m[key] for m in g]))
         row.append(f"{sum(m['converged'] for m in g)}/{len(g)}")
         print("| " + " | ".join(row) + " |")
     return 0

@@ -38,7 +38,8 @@ def _scalar(value):
 
 
 class Run:
-    """One run file: its /analysis attributes and datasets (or just /scene and /final)."""
+    """One run file: its /analysis attributes and datasets (or just /scene and /final), and
+    /final's attributes."""
 
     def __init__(self, path, need_analysis=True, need_final=False):
         self.path = path
@@ -50,6 +51,7 @@ class Run:
             raise FigureError(f"{path}: not a readable HDF5 file ({exc})")
         with f:
             self.scene = {k: _scalar(v) for k, v in f[rs.SCENE].attrs.items()} if rs.SCENE in f else {}
+            self.final_attrs = {k: _scalar(v) for k, v in f[rs.FINAL].attrs.items()} if rs.FINAL in f else {}
             self.has_analysis = rs.ANALYSIS in f
             if need_analysis and not self.has_analysis:
                 raise FigureError(
@@ -162,6 +164,31 @@ def table_groups(runs, measures):
     for run in runs:
         groups.setdefault((run.d, run.bo, int(run.attrs[rs.ANALYSIS_RODS])), []).append(measures(run))
     return sorted(groups.items())
+
+
+def plain_bo(bo):
+    """A Bond number for a table: 0, 1e4, 2.5e3."""
+    return "0" if bo == 0 else f"{bo:.0e}".replace("e+0", "e").replace("e+", "e")
+
+
+def mean_sd(values):
+    """'mean ± sample sd' of the finite values (just the mean for one; 'n/a' for none)."""
+    v = np.array([x for x in values if np.isfinite(x)], dtype=float)
+    if v.size == 0:
+        return "n/a"
+    if v.size == 1:
+        return f"{v[0]:.3g}"
+    return f"{v.mean():.3g} ± {v.std(ddof=1):.2g}"
+
+
+def janssen_fit(run, prefix):
+    """A run's Janssen fit (prefix rs.JANSSEN_PREFIX: the RVE pressure's, rs.JANSSEN_LOAD_PREFIX:
+    the vertical load's) as (sigma_m, h_s, converged); NaN unless it converged (or when the
+    analysis predates it)."""
+    conv = bool(run.attrs.get(prefix + rs.FIT_CONVERGED, 0))
+    if not conv:
+        return math.nan, math.nan, False
+    return run.attrs[prefix + rs.FIT_SIGMA_M], run.attrs[prefix + rs.FIT_HS], True
 
 
 def print_table_header(cols):

@@ -18,7 +18,6 @@ import numpy as np  # noqa: E402
 
 import common  # noqa: E402
 import run_schema as rs  # noqa: E402
-from claims_table import mean_sd, plain_bo  # noqa: E402
 
 
 def measures(run):
@@ -32,10 +31,7 @@ def measures(run):
         m.update(load=t[-1], weight=g[-1], wall_share=s[-1] / g[-1] if g[-1] > 0 else nan)
     else:
         m.update(load=nan, weight=nan, wall_share=nan)
-    conv = bool(a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_CONVERGED, 0))
-    m["converged"] = conv
-    m["sigma_m"] = a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_SIGMA_M, nan) if conv else nan
-    m["h_s"] = a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_HS, nan) if conv else nan
+    m["sigma_m"], m["h_s"], m["converged"] = common.janssen_fit(run, rs.JANSSEN_LOAD_PREFIX)
     lower = xw > 0.5 * m["depth"]
     if np.any(lower) and x.size:
         load_at_bands = np.interp(xw[lower], x, t)
@@ -63,12 +59,12 @@ def main(argv):
             "load sigma_m", "load h_s/W", "fits", "sigma_w lower half", "K", "mu_w", "1/(2 mu_w K)"]
     common.print_table_header(cols)
     for (d, bo, _), g in common.table_groups(runs, measures):
-        row = [common.fmt_num(d), plain_bo(bo), str(g[0]["rods"]), str(len(g))]
+        row = [common.fmt_num(d), common.plain_bo(bo), str(g[0]["rods"]), str(len(g))]
         for key in ("depth", "load", "weight", "wall_share", "sigma_m", "h_s"):
-            row.append(mean_sd([m[key] for m in g]))
+            row.append(common.mean_sd([m[key] for m in g]))
         row.append(f"{sum(m['converged'] for m in g)}/{len(g)}")
         for key in ("sigma_w", "K", "mu_w", "h_s_janssen"):
-            row.append(mean_sd([m[key] for m in g]))
+            row.append(common.mean_sd([m[key] for m in g]))
         print("| " + " | ".join(row) + " |")
     return 0
 

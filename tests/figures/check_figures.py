@@ -100,6 +100,21 @@ def main():
               f"janssen_table.py: load, fit, wall stress, K, mu_w and 1/(2 mu_w K): expected {expected} in {rows}")
         rc, log = run([os.path.join(apps, "janssen_table.py"), bare])
         check(rc != 0 and "rods analyze" in log, "janssen_table.py without /analysis fails")
+        # The campaign's summary.md table: the same fits (both seeds converged), one row per
+        # (d, Bo, N), appended to the file the campaign wrote its header into.
+        md = os.path.join(tmp, "summary.md")
+        with open(md, "w") as f:
+            f.write("# Campaign test\n\n")
+        rc, log = run([os.path.join(apps, "campaign_table.py"), "--append", md] + runs)
+        with open(md) as f:
+            text = f.read()
+        rows = [line for line in text.splitlines() if line.startswith("| ")]
+        check(rc == 0 and text.startswith("# Campaign test") and len(rows) == 5,
+              f"campaign_table.py --append adds a header and 4 rows: {log[-500:]} {text[-800:]}")
+        check(any(r.startswith("| 2 | 0 | 40 | 2 |") and "| 1.9 ± 0 | 2.2 ± 0 | 2/2 | 1.9 ± 0 | 2.2 ± 0 | 2/2 |" in r
+                  for r in rows), f"campaign_table.py: both fits of d = 2 averaged over both seeds: {rows}")
+        rc, log = run([os.path.join(apps, "campaign_table.py"), bare])
+        check(rc != 0 and "rods analyze" in log, "campaign_table.py without /analysis fails")
 
         if os.environ.get("RODS_FIGURES_KEEP"):
             import shutil

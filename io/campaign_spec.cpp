@@ -1,5 +1,5 @@
 // The campaign file: parsed, validated, and the grid points it names.
-#include "campaign.hpp"
+#include "campaign_spec.hpp"
 
 #include <toml++/toml.h>
 
@@ -11,7 +11,7 @@
 #include <set>
 #include <sstream>
 
-#include "scene_config.hpp"
+#include "averaging.hpp"
 #include "toml_parse.hpp"
 
 namespace rods {
@@ -183,13 +183,15 @@ const std::map<std::string, std::string>& gridKeys() {
 
 }  // namespace
 
+std::string CampaignAveraging::argument() const { return automatic ? "auto" : tomlReal(seconds); }
+
 std::vector<std::string> gridSets(double d, double bo, std::int64_t seed) {
   return {"particles.aspect_ratio=" + tomlReal(d), "model.bond_number=" + tomlReal(bo),
           "run.seed=" + std::to_string(seed)};
 }
 
 // The scene of one run, built exactly as its `rods deposit` command line builds it.
-SceneConfig runScene(const Campaign& c, double d, double bo, std::int64_t seed) {
+SceneConfig runScene(const CampaignSpec& c, double d, double bo, std::int64_t seed) {
   SceneConfig s;
   for (const std::string& a : gridSets(d, bo, seed)) s.set(a);
   for (const std::string& a : c.scene_sets) s.set(a);
@@ -208,7 +210,7 @@ std::string runName(double d, double bo, std::int64_t seed) {
 }
 
 
-Campaign parseCampaign(const std::string& text, const std::string& src) {
+CampaignSpec parseCampaign(const std::string& text, const std::string& src) {
   const toml::table root = parseToml(text, src);
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
@@ -227,7 +229,7 @@ Campaign parseCampaign(const std::string& text, const std::string& src) {
                         "': allowed are name, out, aspect_ratios, bond_numbers, seeds, parallel_runs, threads_per_run, "
                         "average_seconds");
 
-  Campaign c;
+  CampaignSpec c;
   c.source = src;
   c.out = textKey(*ct, "out", src, true, "");
   c.name = textKey(*ct, "name", src, false, fs::path(src).stem().string());
@@ -244,11 +246,11 @@ Campaign parseCampaign(const std::string& text, const std::string& src) {
       throw ConfigError(src + ": campaign.average_seconds = " + show(*n) +
                         ": must be \"auto\" or a number of seconds >= 0 (time averaging of each final state "
                         "before its stress analysis; 0: none)");
-    c.average = "auto";
   } else if (n) {
-    c.average = tomlReal(realKey(*ct, "average_seconds", 0.0, 0.0, kMaxRequestedAveragingSeconds, src,
+    c.average.automatic = false;
+    c.average.seconds = realKey(*ct, "average_seconds", 0.0, 0.0, kMaxRequestedAveragingSeconds, src,
                                  "\"auto\" or seconds of time averaging of each final state before its "
-                                 "stress analysis; 0: none"));
+                                 "stress analysis; 0: none");
   }
 
   // Each grid value on its own first, so that the message names the list it came from.
@@ -291,7 +293,7 @@ Campaign parseCampaign(const std::string& text, const std::string& src) {
   return c;
 }
 
-Campaign loadCampaign(const std::string& path) {
+CampaignSpec loadCampaign(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError("cannot read campaign file '" + path + "'");
   std::stringstream ss;
