@@ -10,6 +10,7 @@
 
 #include "analysis_record.hpp"
 #include "checkpoint.hpp"
+#include "checkpoint_schema.hpp"
 #include "durable_file.hpp"
 #include "hash64.hpp"
 #include "hdf5_file.hpp"
@@ -44,7 +45,7 @@ void requireRunFile(const h5::File& f, const std::string& path) {
   if (program == "rods") return;
   bool checkpoint = false;
   try {
-    checkpoint = f.attributeText("/", "format") == "rods-checkpoint";
+    checkpoint = f.attributeText(checkpoint_schema::kRoot, checkpoint_schema::kFormat) == checkpoint_schema::kFormatName;
   } catch (const std::exception&) {
   }
   if (checkpoint)

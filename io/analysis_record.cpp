@@ -148,22 +148,22 @@ AnalysisRecord readAnalysisRecord(const h5::File& f) {
   return r;
 }
 
-std::string describeFit(const JanssenFitRecord& fit) {
-  if (!fit.converged) return "did not converge";
+std::string describeAnalysis(const AnalysisRecord& r) {
+  const auto fit = [](const JanssenFitRecord& f) -> std::string {
+    if (!f.converged) return "did not converge";
+    char b[160];
+    std::snprintf(b, sizeof b, "sigma_m = %.4g +- %.2g rho g W, h_s/W = %.3g +- %.2g", f.sigma_m, f.sigma_m_error,
+                  f.h_s, f.h_s_error);
+    return b;
+  };
+  char state[64];
+  if (r.averaged()) std::snprintf(state, sizeof state, "of the time-averaged state, %g s", r.averaging.seconds);
+  else std::snprintf(state, sizeof state, "of the final state");
   char b[160];
-  std::snprintf(b, sizeof b, "sigma_m = %.4g +- %.2g rho g W, h_s/W = %.3g +- %.2g", fit.sigma_m, fit.sigma_m_error,
-                fit.h_s, fit.h_s_error);
-  return b;
-}
-
-std::string describeBulkFraction(const AnalysisRecord& r) {
-  char b[120];
-  if (r.averaged())
-    std::snprintf(b, sizeof b, "bulk area fraction %.4f (of the time-averaged state, %g s)", r.bulk_fraction,
-                  r.averaging.seconds);
-  else
-    std::snprintf(b, sizeof b, "bulk area fraction %.4f (of the final state)", r.bulk_fraction);
-  return b;
+  std::snprintf(b, sizeof b, "%lld rods, d = %g, Bo = %g: bulk area fraction %.4f (%s)", static_cast<long long>(r.rods),
+                r.aspect_ratio, r.bond_number, r.bulk_fraction, state);
+  return std::string(b) + "; Janssen fit of the RVE pressure: " + fit(r.janssen) + "; of the vertical load: " +
+         fit(r.janssen_load);
 }
 
 }  // namespace rods

@@ -54,9 +54,9 @@ void writeAnalysisRecord(h5::File& f, const AnalysisRecord& r);
 // analysis keep their defaults).
 AnalysisRecord readAnalysisRecord(const h5::File& f);
 
-// "sigma_m = .. +- .. rho g W, h_s/W = .. +- .." for a converged fit, else "did not converge".
-std::string describeFit(const JanssenFitRecord& fit);
-// "bulk area fraction 0.7615 (of the time-averaged state, 0.2 s)" or "(of the final state)".
-std::string describeBulkFraction(const AnalysisRecord& r);
+// One line for users: "300 rods, d = 5, Bo = 0: bulk area fraction 0.7615 (of the time-averaged
+// state, 0.2 s); Janssen fit of the RVE pressure: sigma_m = .. +- .. rho g W, h_s/W = .. +- ..;
+// of the vertical load: did not converge".
+std::string describeAnalysis(const AnalysisRecord& r);
 
 }  // namespace rods

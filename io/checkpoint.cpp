@@ -1,4 +1,5 @@
 #include "checkpoint.hpp"
+#include "checkpoint_schema.hpp"
 
 
 #include <algorithm>
@@ -36,8 +37,8 @@ void serializeFormat3(Archive& ar, RunProgress& p) {
 
 namespace {
 
-constexpr const char* kFormatName = "rods-checkpoint";
-constexpr int kContactValues = 11;  // nx ny px py delta xi_x xi_y fx fy tau_a tau_b
+namespace cs = checkpoint_schema;
+constexpr int kValuesPerContact = 11;  // nx ny px py delta xi_x xi_y fx fy tau_a tau_b
 
 // Writes (or reads) the datasets in one fixed order and hashes exactly the bytes they hold.
 struct Writer {
@@ -93,20 +94,20 @@ void verifyWritten(const std::string& path, const World& w) {
       throw CheckpointError("checkpoint '" + path + "': " + name + " holds " + std::to_string(f.length(name)) +
                             " values where " + std::to_string(length) + " were written");
   };
-  if (f.attributeText("/", "format") != kFormatName || f.attributeInt("/", "step") != static_cast<std::int64_t>(w.step) ||
-      f.attributeInt("/", "particles") != static_cast<std::int64_t>(n) || f.attributeText("/", "checksum").size() != 16)
+  if (f.attributeText(cs::kRoot, cs::kFormat) != cs::kFormatName || f.attributeInt(cs::kRoot, cs::kStep) != static_cast<std::int64_t>(w.step) ||
+      f.attributeInt(cs::kRoot, cs::kParticles) != static_cast<std::int64_t>(n) || f.attributeText(cs::kRoot, cs::kChecksum).size() != 16)
     throw CheckpointError("checkpoint '" + path + "': its attributes did not read back");
-  for (const char* name : {"/particles/id", "/particles/shape", "/particles/inv_mass", "/particles/inv_inertia",
-                           "/particles/mass", "/particles/contact_count"})
+  for (const char* name : {cs::kParticleId, cs::kParticleShape, cs::kParticleInvMass, cs::kParticleInvInertia,
+                           cs::kParticleMass, cs::kParticleContactCount})
     expect(name, n);
-  for (const char* name : {"/particles/x", "/particles/y", "/particles/theta"}) expect(name, kGearOrder * n);
-  for (const char* name : {"/contacts/key", "/contacts/a", "/contacts/b"}) expect(name, m);
-  expect("/contacts/values", kContactValues * m);
+  for (const char* name : {cs::kParticleX, cs::kParticleY, cs::kParticleTheta}) expect(name, kGearOrder * n);
+  for (const char* name : {cs::kContactKey, cs::kContactA, cs::kContactB}) expect(name, m);
+  expect(cs::kContactValues, kValuesPerContact * m);
 }
 
 std::uint64_t checkpointBytes(const World& w) {
   const std::uint64_t per_particle = 4 + 4 + 3 * 8 + 3 * kGearOrder * 8 + 2 + 4;
-  const std::uint64_t per_contact = 8 + 4 + 4 + kContactValues * 8;
+  const std::uint64_t per_contact = 8 + 4 + 4 + kValuesPerContact * 8;
   return 65536 + per_particle * std::uint64_t(w.particles.size()) + per_contact * w.contacts.size();
 }
 
@@ -145,46 +146,46 @@ void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgre
     }
     const std::string g = graph.str();
     Writer out{f, hash};
-    out.put("/object_graph", std::vector<std::uint8_t>(g.begin(), g.end()));
-    out.put("/particles/id", p.id);
-    out.put("/particles/shape", p.shape);
-    out.put("/particles/inv_mass", p.inv_mass);
-    out.put("/particles/inv_inertia", p.inv_inertia);
-    out.put("/particles/mass", p.mass);
-    out.put("/particles/x", joinColumns(p.x), p.x[0].size());
-    out.put("/particles/y", joinColumns(p.y), p.y[0].size());
-    out.put("/particles/theta", joinColumns(p.th), p.th[0].size());
-    out.put("/particles/contact_count", p.contact_count);
-    out.put("/particles/index_of_id", w.index_of_id);
+    out.put(cs::kObjectGraph, std::vector<std::uint8_t>(g.begin(), g.end()));
+    out.put(cs::kParticleId, p.id);
+    out.put(cs::kParticleShape, p.shape);
+    out.put(cs::kParticleInvMass, p.inv_mass);
+    out.put(cs::kParticleInvInertia, p.inv_inertia);
+    out.put(cs::kParticleMass, p.mass);
+    out.put(cs::kParticleX, joinColumns(p.x), p.x[0].size());
+    out.put(cs::kParticleY, joinColumns(p.y), p.y[0].size());
+    out.put(cs::kParticleTheta, joinColumns(p.th), p.th[0].size());
+    out.put(cs::kParticleContactCount, p.contact_count);
+    out.put(cs::kParticleIndexOfId, w.index_of_id);
     const std::size_t m = w.contacts.size();
     std::vector<std::uint64_t> key(m);
     std::vector<std::int32_t> a(m), b(m);
-    std::vector<double> values(kContactValues * m);
+    std::vector<double> values(kValuesPerContact * m);
     for (std::size_t k = 0; k < m; ++k) {
       const Contact& ct = w.contacts[k];
       key[k] = ct.key;
       a[k] = ct.a;
       b[k] = ct.b;
-      const double v[kContactValues] = {ct.nx, ct.ny, ct.px, ct.py, ct.delta, ct.xi_x,
+      const double v[kValuesPerContact] = {ct.nx, ct.ny, ct.px, ct.py, ct.delta, ct.xi_x,
                                         ct.xi_y, ct.fx, ct.fy, ct.tau_a, ct.tau_b};
-      std::copy(v, v + kContactValues, values.begin() + kContactValues * k);
+      std::copy(v, v + kValuesPerContact, values.begin() + kValuesPerContact * k);
     }
-    out.put("/contacts/key", key);
-    out.put("/contacts/a", a);
-    out.put("/contacts/b", b);
-    out.put("/contacts/values", values, kContactValues);
-    f.setAttribute("/", "format", std::string(kFormatName));
-    f.setAttribute("/", "format_version", kCheckpointFormat);
-    f.setAttribute("/", "rods_version", std::string(kRodsVersion));
-    f.setAttribute("/", "run_id", progress.run_id);
-    f.setAttribute("/", "step", static_cast<std::int64_t>(w.step));
-    f.setAttribute("/", "time", w.time);
-    f.setAttribute("/", "particles", static_cast<std::int64_t>(p.size()));
-    f.setAttribute("/", "contacts", static_cast<std::int64_t>(m));
-    f.setAttribute("/", "scene_toml", scene_toml);
-    f.setAttribute("/", "state_hash", hex64(stateHash(w)));
+    out.put(cs::kContactKey, key);
+    out.put(cs::kContactA, a);
+    out.put(cs::kContactB, b);
+    out.put(cs::kContactValues, values, kValuesPerContact);
+    f.setAttribute(cs::kRoot, cs::kFormat, std::string(cs::kFormatName));
+    f.setAttribute(cs::kRoot, cs::kFormatVersion, kCheckpointFormat);
+    f.setAttribute(cs::kRoot, cs::kRodsVersion, std::string(kRodsVersion));
+    f.setAttribute(cs::kRoot, cs::kRunId, progress.run_id);
+    f.setAttribute(cs::kRoot, cs::kStep, static_cast<std::int64_t>(w.step));
+    f.setAttribute(cs::kRoot, cs::kTime, w.time);
+    f.setAttribute(cs::kRoot, cs::kParticles, static_cast<std::int64_t>(p.size()));
+    f.setAttribute(cs::kRoot, cs::kContacts, static_cast<std::int64_t>(m));
+    f.setAttribute(cs::kRoot, cs::kSceneToml, scene_toml);
+    f.setAttribute(cs::kRoot, cs::kStateHash, hex64(stateHash(w)));
     hash.bytes(scene_toml.data(), scene_toml.size());
-    f.setAttribute("/", "checksum", hex64(hash.finish()));
+    f.setAttribute(cs::kRoot, cs::kChecksum, hex64(hash.finish()));
     if (hooks.before_close) hooks.before_close();
     f.close();
   }
@@ -206,21 +207,21 @@ Checkpoint readCheckpoint(const std::string& path) {
   const h5::File& f = *file;
   Checkpoint c;
   try {
-    if (!f.exists("/object_graph") || f.attributeText("/", "format") != kFormatName)
+    if (!f.exists(cs::kObjectGraph) || f.attributeText(cs::kRoot, cs::kFormat) != cs::kFormatName)
       throw fail("not a rods checkpoint");
   } catch (const CheckpointError&) {
     throw;
   } catch (const std::exception&) {
     throw fail("not a rods checkpoint");
   }
-  const std::int64_t version = f.attributeInt("/", "format_version");
+  const std::int64_t version = f.attributeInt(cs::kRoot, cs::kFormatVersion);
   if (version < 1 || version > kCheckpointFormat)
     throw fail("format version " + std::to_string(version) + ", this rods (" + kRodsVersion +
                ") reads versions 1 to " + std::to_string(kCheckpointFormat));
   Hash64 hash;
   try {
     Reader in{f, hash};
-    const std::vector<std::uint8_t> g = in.get<std::uint8_t>("/object_graph", f.length("/object_graph"));
+    const std::vector<std::uint8_t> g = in.get<std::uint8_t>(cs::kObjectGraph, f.length(cs::kObjectGraph));
     World& w = c.world;
     ParticleStore& p = w.particles;
     {
@@ -232,35 +233,35 @@ Checkpoint readCheckpoint(const std::string& path) {
       if (version >= 3) serializeFormat3(ar, c.progress);
       else c.progress.last_insertion_time = w.time;  // formats 1-2: the stall guard's clock starts here
     }
-    const auto n = static_cast<std::size_t>(f.attributeInt("/", "particles"));
-    const auto m = static_cast<std::size_t>(f.attributeInt("/", "contacts"));
-    p.id = in.get<std::uint32_t>("/particles/id", n);
-    p.shape = in.get<std::uint32_t>("/particles/shape", n);
-    p.inv_mass = in.get<double>("/particles/inv_mass", n);
-    p.inv_inertia = in.get<double>("/particles/inv_inertia", n);
-    p.mass = in.get<double>("/particles/mass", n);
-    splitColumns(in.get<double>("/particles/x", kGearOrder * n), n, p.x);
-    splitColumns(in.get<double>("/particles/y", kGearOrder * n), n, p.y);
-    splitColumns(in.get<double>("/particles/theta", kGearOrder * n), n, p.th);
-    p.contact_count = in.get<std::uint16_t>("/particles/contact_count", n);
-    w.index_of_id = in.get<std::int32_t>("/particles/index_of_id", f.length("/particles/index_of_id"));
-    const auto key = in.get<std::uint64_t>("/contacts/key", m);
-    const auto a = in.get<std::int32_t>("/contacts/a", m);
-    const auto b = in.get<std::int32_t>("/contacts/b", m);
-    const auto values = in.get<double>("/contacts/values", kContactValues * m);
+    const auto n = static_cast<std::size_t>(f.attributeInt(cs::kRoot, cs::kParticles));
+    const auto m = static_cast<std::size_t>(f.attributeInt(cs::kRoot, cs::kContacts));
+    p.id = in.get<std::uint32_t>(cs::kParticleId, n);
+    p.shape = in.get<std::uint32_t>(cs::kParticleShape, n);
+    p.inv_mass = in.get<double>(cs::kParticleInvMass, n);
+    p.inv_inertia = in.get<double>(cs::kParticleInvInertia, n);
+    p.mass = in.get<double>(cs::kParticleMass, n);
+    splitColumns(in.get<double>(cs::kParticleX, kGearOrder * n), n, p.x);
+    splitColumns(in.get<double>(cs::kParticleY, kGearOrder * n), n, p.y);
+    splitColumns(in.get<double>(cs::kParticleTheta, kGearOrder * n), n, p.th);
+    p.contact_count = in.get<std::uint16_t>(cs::kParticleContactCount, n);
+    w.index_of_id = in.get<std::int32_t>(cs::kParticleIndexOfId, f.length(cs::kParticleIndexOfId));
+    const auto key = in.get<std::uint64_t>(cs::kContactKey, m);
+    const auto a = in.get<std::int32_t>(cs::kContactA, m);
+    const auto b = in.get<std::int32_t>(cs::kContactB, m);
+    const auto values = in.get<double>(cs::kContactValues, kValuesPerContact * m);
     w.contacts.resize(m);
     for (std::size_t k = 0; k < m; ++k) {
-      const double* v = values.data() + kContactValues * k;
+      const double* v = values.data() + kValuesPerContact * k;
       w.contacts[k] = Contact{key[k], a[k], b[k], v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
     }
     const std::vector<double> forces(n, 0.0);
     p.fx = p.fy = p.tau = forces;
-    c.scene_toml = f.attributeText("/", "scene_toml");
+    c.scene_toml = f.attributeText(cs::kRoot, cs::kSceneToml);
     hash.bytes(c.scene_toml.data(), c.scene_toml.size());
   } catch (const std::exception& e) {
     throw fail(std::string("damaged: ") + e.what());
   }
-  const std::string stored = f.attributeText("/", "checksum");
+  const std::string stored = f.attributeText(cs::kRoot, cs::kChecksum);
   if (stored != hex64(hash.finish()))
     throw fail("checksum mismatch (stored " + stored + ", content hashes to " + hex64(hash.finish()) +
                "): the file is damaged");

@@ -3,6 +3,7 @@
 #include "test_dir.hpp"
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 
 #include "analyze_run.hpp"
@@ -119,6 +120,24 @@ TEST_CASE("the packing of a settled run balances its weight; analyze writes its 
     CHECK(f.attributeReal("/analysis", "bulk_fraction") == bulk_before);
     CHECK(f.readReal("/analysis/load/vertical_stress") == vertical);
     CHECK(f.attributeReal("/analysis", "average_seconds") == avg.averaging.seconds);
+    // The record reads back as it was written: what the campaign's report and rods info see.
+    const AnalysisRecord back = readAnalysisRecord(f);
+    CHECK(back.rods == again.rods);
+    CHECK(back.seed == again.seed);
+    CHECK(back.bulk_fraction == again.bulk_fraction);
+    CHECK(back.bulk_y1 == again.bulk_y1);
+    CHECK(back.janssen.converged == again.janssen.converged);
+    CHECK(back.janssen_load.points == again.janssen_load.points);
+    const bool same_error = std::isnan(again.janssen_load.h_s_error)  // fewer than 3 points
+                                ? std::isnan(back.janssen_load.h_s_error)
+                                : back.janssen_load.h_s_error == again.janssen_load.h_s_error;
+    CHECK(same_error);
+    CHECK(back.averaging.seconds == again.averaging.seconds);
+    CHECK(back.averaging.steps == again.averaging.steps);
+    CHECK(back.averaging.residual_p90 == again.averaging.residual_p90);
+    CHECK(back.load_vertical_stress == again.load_vertical_stress);
+    CHECK(back.particle_stress_sigma == again.particle_stress_sigma);
+    CHECK(back.particle_stress_sigma.size() == 4 * 40);
   }
   // Analysing /final as it is keeps the stored average for later.
   analyzeRunFile(r.run_file, fine, parseAveraging("0", 2));

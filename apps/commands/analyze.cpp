@@ -44,11 +44,8 @@ int analyze(const std::vector<std::string>& paths, const std::string& average, i
                   s.averaging.total_seconds, s.averaging.ke_start, s.averaging.ke_end,
                   s.averaging.residual_start_median, s.averaging.residual_median, s.averaging.residual_p90,
                   s.averaging.displacement_median);
-    std::printf("%s: %lld rods, d = %g, Bo = %g: %s; Janssen fit of the RVE pressure: %s; of the vertical load: "
-                "%s; wrote /analysis and %s/*.csv\n",
-                path.c_str(), static_cast<long long>(s.rods), s.aspect_ratio, s.bond_number,
-                rods::describeBulkFraction(s).c_str(), rods::describeFit(s.janssen).c_str(),
-                rods::describeFit(s.janssen_load).c_str(), s.csv_dir.c_str());
+    std::printf("%s: %s; wrote /analysis and %s/*.csv\n", path.c_str(), rods::describeAnalysis(s).c_str(),
+                s.csv_dir.c_str());
   }
   return 0;
 }

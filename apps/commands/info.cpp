@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <memory>
 
+#include "analysis_record.hpp"
+#include "checkpoint_schema.hpp"
 #include "command.hpp"
 #include "hdf5_file.hpp"
 #include "run_schema.hpp"
@@ -13,18 +15,18 @@ namespace rods {
 namespace {
 
 namespace rs = run_schema;
+namespace cs = checkpoint_schema;
 
 // A checkpoint file: what it holds and how to continue from it.
 int checkpointInfo(const rods::h5::File& f, const std::string& path) {
+  const auto text = [&](const char* name) { return f.attributeText(cs::kRoot, name); };
+  const auto count = [&](const char* name) { return static_cast<long long>(f.attributeInt(cs::kRoot, name)); };
   std::printf("%s: rods checkpoint (format %lld) written by rods %s, run id %s\n", path.c_str(),
-              static_cast<long long>(f.attributeInt("/", "format_version")), f.attributeText("/", "rods_version").c_str(),
-              f.attributeText("/", "run_id").c_str());
+              count(cs::kFormatVersion), text(cs::kRodsVersion).c_str(), text(cs::kRunId).c_str());
   std::printf("step %lld, t = %g s, %lld particles (walls included), %lld feature contacts, state hash %s\n",
-              static_cast<long long>(f.attributeInt("/", "step")), f.attributeReal("/", "time"),
-              static_cast<long long>(f.attributeInt("/", "particles")),
-              static_cast<long long>(f.attributeInt("/", "contacts")), f.attributeText("/", "state_hash").c_str());
-  std::printf("continue from it with: rods resume %s\nscene:\n%s", path.c_str(),
-              f.attributeText("/", "scene_toml").c_str());
+              count(cs::kStep), f.attributeReal(cs::kRoot, cs::kTime), count(cs::kParticles), count(cs::kContacts),
+              text(cs::kStateHash).c_str());
+  std::printf("continue from it with: rods resume %s\nscene:\n%s", path.c_str(), text(cs::kSceneToml).c_str());
   return 0;
 }
 
@@ -45,7 +47,7 @@ int info(const std::string& path) {
       return std::string();
     }
   };
-  if (textOr("format") == "rods-checkpoint") return checkpointInfo(f, path);
+  if (textOr(cs::kFormat) == cs::kFormatName) return checkpointInfo(f, path);
   if (textOr(rs::kProgram) != "rods")
     throw rods::ConfigError("rods info: '" + path + "' is an HDF5 file but not a rods run file or checkpoint");
   std::printf("%s: %s %s, created %s\n", path.c_str(), f.attributeText(rs::kRoot, rs::kProgram).c_str(),
@@ -71,6 +73,7 @@ int info(const std::string& path) {
   } else {
     std::printf("final: none (the run did not finish)\n");
   }
+  if (f.exists(rs::kAnalysis)) std::printf("analysis: %s\n", describeAnalysis(readAnalysisRecord(f)).c_str());
   std::printf("scene:\n%s", f.attributeText(rs::kRoot, rs::kSceneToml).c_str());
   return 0;
 }
