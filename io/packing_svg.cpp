@@ -41,6 +41,15 @@ void appendAttr(std::string& out, const char* name, double v) {
   out += '"';
 }
 
+// "<rect x=.. y=.. width=.. height=.." (the caller adds its style and closes it).
+void appendRect(std::string& out, double x, double y, double width, double height) {
+  out += "<rect";
+  appendAttr(out, "x", x);
+  appendAttr(out, "y", y);
+  appendAttr(out, "width", width);
+  appendAttr(out, "height", height);
+}
+
 
 // HSL (saturation 1) to "#rrggbb".
 std::string hslColor(double hue_deg, double lightness) {
@@ -187,11 +196,7 @@ void writePackingSvg(const World& w, const std::string& path, const SvgOptions& 
     out += "\" stop-color=\"" + hslColor(60.0 * k, kLightness) + "\"/>";
   }
   out += "</linearGradient></defs>\n";
-  out += "<rect";
-  appendAttr(out, "x", x0);
-  appendAttr(out, "y", top);
-  appendAttr(out, "width", width);
-  appendAttr(out, "height", total_h);
+  appendRect(out, x0, top, width, total_h);
   out += " fill=\"white\"/>\n";
 
   out += "<g transform=\"scale(1,-1)\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
@@ -227,11 +232,8 @@ void writePackingSvg(const World& w, const std::string& path, const SvgOptions& 
   const double bar_y = -y0 + 0.4 * font;
   out += "<g id=\"legend\" font-family=\"sans-serif\"";
   appendAttr(out, "font-size", font);
-  out += ">\n<rect";
-  appendAttr(out, "x", bar_x);
-  appendAttr(out, "y", bar_y);
-  appendAttr(out, "width", bar_w);
-  appendAttr(out, "height", font);
+  out += ">\n";
+  appendRect(out, bar_x, bar_y, bar_w, font);
   out += " fill=\"url(#orientation-hue)\" stroke=\"black\"";
   appendAttr(out, "stroke-width", 0.05 * font);
   out += "/>\n";

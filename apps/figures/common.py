@@ -191,6 +191,15 @@ def janssen_fit(run, prefix):
     return run.attrs[prefix + rs.FIT_SIGMA_M], run.attrs[prefix + rs.FIT_HS], True
 
 
+def fit_label(run, prefix):
+    """(converged, legend text) of a run's Janssen fit (prefix as in janssen_fit)."""
+    sm, hs, converged = janssen_fit(run, prefix)
+    if not (converged and np.isfinite(sm) and np.isfinite(hs)):
+        return False, "fit did not converge"
+    sme, hse = run.attrs.get(prefix + rs.FIT_SIGMA_M_ERROR, np.nan), run.attrs.get(prefix + rs.FIT_HS_ERROR, np.nan)
+    return True, rf"$\sigma_m$={sm:.3g}$\pm${sme:.2g}, $h_s/W$={hs:.3g}$\pm${hse:.2g}"
+
+
 def print_table_header(cols):
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))

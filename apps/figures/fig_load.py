@@ -16,15 +16,6 @@ from common import np, plt  # noqa: E402
 MARKERS = "os^vD<>ph*"
 
 
-def fit_label(run):
-    a = run.attrs
-    sm, hs = a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_SIGMA_M, np.nan), a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_HS, np.nan)
-    if not (bool(a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_CONVERGED, 0)) and np.isfinite(sm) and np.isfinite(hs)):
-        return False, "fit did not converge"
-    sme, hse = a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_SIGMA_M_ERROR, np.nan), a.get(rs.JANSSEN_LOAD_PREFIX + rs.FIT_HS_ERROR, np.nan)
-    return True, rf"$\sigma_m$={sm:.3g}$\pm${sme:.2g}, $h_s/W$={hs:.3g}$\pm${hse:.2g}"
-
-
 def make(runs, out):
     with_load = [r for r in runs if rs.LOAD_DEPTH in r.data]
     if not with_load:
@@ -38,7 +29,7 @@ def make(runs, out):
             for i, run in enumerate(sorted(same, key=lambda r: r.seed)):
                 name = f"Bo={common.fmt_bo(bo)}" + (f", seed {run.seed}" if len(same) > 1 else "")
                 x, t = run.dataset(rs.LOAD_DEPTH), run.dataset(rs.LOAD_VERTICAL_STRESS)
-                converged, text = fit_label(run)
+                converged, text = common.fit_label(run, rs.JANSSEN_LOAD_PREFIX)
                 load_ax.plot(x, t, MARKERS[i % len(MARKERS)], ms=3.5, mfc="none", color=colours[bo],
                              label=f"{name}: {text}")
                 load_ax.plot(x, run.dataset(rs.LOAD_WEIGHT), "--", lw=0.9, color=colours[bo])

@@ -31,23 +31,32 @@ def plot_group(ax, same, colour, label, x_name, y_name, x_scale=1.0):
                 label=f"{label}, seed {r.seed}", alpha=0.8)
 
 
-def make(runs, out):
+def make_panels(runs, out, x_name, y_name, x_scale, style):
+    """One panel per d, one plot_group per Bo; x_scale(d) scales the x values, style(ax) sets the
+    panel's labels and limits."""
     colours = common.bo_colours(runs)
     by_d = common.group_by(runs, lambda r: r.d)
     fig, axes = common.panel_grid(len(by_d))
     for ax, (d, group) in zip(axes, by_d.items()):
         for bo, same in common.group_by(group, lambda r: r.bo).items():
-            plot_group(ax, same, colours[bo], f"Bo={common.fmt_bo(bo)}",
-                       rs.ORIENTATION_THETA, rs.ORIENTATION_DENSITY, x_scale=180.0 / np.pi)
+            plot_group(ax, same, colours[bo], f"Bo={common.fmt_bo(bo)}", x_name, y_name, x_scale=x_scale(d))
         ax.set_title(f"d={common.fmt_num(d)}")
-        ax.set_xlabel(r"$\theta$ (degrees from the horizontal)")
-        ax.set_ylabel(r"$f(\theta)$ (1/rad)")
-        ax.set_xlim(0, 180)
-        ax.set_xticks([0, 45, 90, 135, 180])
-        ax.set_ylim(bottom=0)
+        style(ax)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     common.save(fig, out)
+
+
+def style(ax):
+    ax.set_xlabel(r"$\theta$ (degrees from the horizontal)")
+    ax.set_ylabel(r"$f(\theta)$ (1/rad)")
+    ax.set_xlim(0, 180)
+    ax.set_xticks([0, 45, 90, 135, 180])
+    ax.set_ylim(bottom=0)
+
+
+def make(runs, out):
+    make_panels(runs, out, rs.ORIENTATION_THETA, rs.ORIENTATION_DENSITY, lambda d: 180.0 / np.pi, style)
 
 
 if __name__ == "__main__":

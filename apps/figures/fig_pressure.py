@@ -14,16 +14,6 @@ from common import np, plt  # noqa: E402
 MARKERS = "os^vD<>ph*"
 
 
-def fit_label(run):
-    a = run.attrs
-    sm, hs = a.get(rs.JANSSEN_PREFIX + rs.FIT_SIGMA_M, np.nan), a.get(rs.JANSSEN_PREFIX + rs.FIT_HS, np.nan)
-    converged = bool(a.get(rs.JANSSEN_PREFIX + rs.FIT_CONVERGED, 0)) and np.isfinite(sm) and np.isfinite(hs)
-    if not converged:
-        return False, "fit did not converge"
-    sme, hse = a.get(rs.JANSSEN_PREFIX + rs.FIT_SIGMA_M_ERROR, np.nan), a.get(rs.JANSSEN_PREFIX + rs.FIT_HS_ERROR, np.nan)
-    return True, (rf"$\sigma_m$={sm:.3g}$\pm${sme:.2g}, $h_s/W$={hs:.3g}$\pm${hse:.2g}")
-
-
 def make(runs, out):
     colours = common.bo_colours(runs)
     by_d = common.group_by(runs, lambda r: r.d)
@@ -37,7 +27,7 @@ def make(runs, out):
                 ok = np.isfinite(x) & np.isfinite(p)
                 if ok.any():
                     xmax = max(xmax, float(x[ok].max()))
-                converged, text = fit_label(run)
+                converged, text = common.fit_label(run, rs.JANSSEN_PREFIX)
                 name = f"Bo={common.fmt_bo(bo)}" + (f", seed {run.seed}" if len(same) > 1 else "")
                 ax.plot(x[ok], p[ok], MARKERS[i % len(MARKERS)], ms=4, color=colours[bo],
                         mfc="none", label=f"{name}: {text}")
