@@ -79,6 +79,11 @@ void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<s
 // (sorted by key) by a merge over both lists: no searches. Keys that vanished are dropped.
 void carrySprings(const std::vector<Contact>& previous, Contact* next, std::size_t count);
 
+// Particle i's position, velocity and angular velocity, from the scaled Gear values.
+inline laws::BodyMotion bodyMotion(const ParticleStore& p, int i, double inv_dt) {
+  return laws::BodyMotion{Vec2(p.x[0][i], p.y[0][i]), Vec2(p.x[1][i], p.y[1][i]) * inv_dt, p.th[1][i] * inv_dt};
+}
+
 // Evaluates the contact law on contacts [begin, end).
 template <class Law>
 void evaluateForces(const World& w, const Law& law, Contact* contacts, std::size_t begin,
@@ -89,10 +94,7 @@ void evaluateForces(const World& w, const Law& law, Contact* contacts, std::size
   for (std::size_t k = begin; k < end; ++k) {
     Contact& c = contacts[k];
     const int a = c.a, b = c.b;
-    const laws::BodyMotion ma{Vec2(p.x[0][a], p.y[0][a]), Vec2(p.x[1][a], p.y[1][a]) * inv_dt,
-                              p.th[1][a] * inv_dt};
-    const laws::BodyMotion mb{Vec2(p.x[0][b], p.y[0][b]), Vec2(p.x[1][b], p.y[1][b]) * inv_dt,
-                              p.th[1][b] * inv_dt};
+    const laws::BodyMotion ma = bodyMotion(p, a, inv_dt), mb = bodyMotion(p, b, inv_dt);
     const double m_eff = 1.0 / (p.inv_mass[a] + p.inv_mass[b]);
     law.apply(c, ma, mb, m_eff, dt);
   }
@@ -107,10 +109,7 @@ inline void applyCohesion(const World& w, Contact* contacts, std::size_t begin, 
   for (std::size_t k = begin; k < end; ++k) {
     Contact& c = contacts[k];
     const int a = c.a, b = c.b;
-    const laws::BodyMotion ma{Vec2(p.x[0][a], p.y[0][a]), Vec2(p.x[1][a], p.y[1][a]) * inv_dt,
-                              p.th[1][a] * inv_dt};
-    const laws::BodyMotion mb{Vec2(p.x[0][b], p.y[0][b]), Vec2(p.x[1][b], p.y[1][b]) * inv_dt,
-                              p.th[1][b] * inv_dt};
+    const laws::BodyMotion ma = bodyMotion(p, a, inv_dt), mb = bodyMotion(p, b, inv_dt);
     laws::addCohesion(c, law, ma, mb);
   }
 }

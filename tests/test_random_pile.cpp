@@ -16,10 +16,9 @@ struct Core {
 };
 
 Core coreOf(const World& w, int i) {
-  const double h = 0.5 * (w.shapes[w.particles.shape[i]].aspectRatio() - 1.0);
-  const double a = w.particles.th[0][i];
-  const Vec2 c(w.particles.x[0][i], w.particles.y[0][i]), u(std::cos(a) * h, std::sin(a) * h);
-  return {c - u, c + u};
+  Core c;
+  coreSegment(w, i, c.p0, c.p1);
+  return c;
 }
 
 }  // namespace
