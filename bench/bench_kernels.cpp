@@ -69,10 +69,10 @@ void BM_GearPredictCorrect(benchmark::State& state) {
   std::vector<double> f(n, 1e-5), inv(n, 2e5);
   const Gear5 gear{};
   for (auto _ : state) {
-    Gear5::predict(x, 0, n); Gear5::predict(y, 0, n); Gear5::predict(th, 0, n);
-    gear.correct(x, f.data(), inv.data(), 0.0, 5e-6, 0, n);
-    gear.correct(y, f.data(), inv.data(), -10.0, 5e-6, 0, n);
-    gear.correct(th, f.data(), inv.data(), 0.0, 5e-6, 0, n);
+    predictRange<Gear5>(x, 0, n); predictRange<Gear5>(y, 0, n); predictRange<Gear5>(th, 0, n);
+    correctRange(gear, x, f.data(), inv.data(), 0.0, 5e-6, 0, n);
+    correctRange(gear, y, f.data(), inv.data(), -10.0, 5e-6, 0, n);
+    correctRange(gear, th, f.data(), inv.data(), 0.0, 5e-6, 0, n);
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(state.iterations() * n);

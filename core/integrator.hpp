@@ -44,14 +44,6 @@ struct Gear5 {
     const double delta = h * (force * inv + bias) - r[2][i];
     for (int k = 0; k < kGearOrder; ++k) r[k][i] += coef.c[k] * delta;
   }
-  static void predict(GearColumns& r, int begin, int end) {
-    for (int i = begin; i < end; ++i) predictOne(r, i);
-  }
-  void correct(GearColumns& r, const double* force, const double* inv, double bias, double dt,
-               int begin, int end) const {
-    const double h = 0.5 * dt * dt;
-    for (int i = begin; i < end; ++i) correctOne(r, force[i], inv[i], bias, h, i);
-  }
 };
 
 // Velocity Verlet on the same columns: r1 holds the velocity used for the force evaluation (the
@@ -66,14 +58,18 @@ struct VelocityVerlet {
     r[1][i] += a;
     r[2][i] = a;
   }
-  static void predict(GearColumns& r, int begin, int end) {
-    for (int i = begin; i < end; ++i) predictOne(r, i);
-  }
-  void correct(GearColumns& r, const double* force, const double* inv, double bias, double dt,
-               int begin, int end) const {
-    const double h = 0.5 * dt * dt;
-    for (int i = begin; i < end; ++i) correctOne(r, force[i], inv[i], bias, h, i);
-  }
 };
+
+// Range drivers over particles [begin, end) for either integrator (the serial stepper, tests).
+template <class Integrator>
+void predictRange(GearColumns& r, int begin, int end) {
+  for (int i = begin; i < end; ++i) Integrator::predictOne(r, i);
+}
+template <class Integrator>
+void correctRange(const Integrator& integrator, GearColumns& r, const double* force, const double* inv,
+                  double bias, double dt, int begin, int end) {
+  const double h = 0.5 * dt * dt;
+  for (int i = begin; i < end; ++i) integrator.correctOne(r, force[i], inv[i], bias, h, i);
+}
 
 }  // namespace rods

@@ -28,9 +28,9 @@ void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
   const int m0 = p.first_mobile, n = p.size();
   const double range = w.params.detectionRange();
 
-  Integrator::predict(p.x, m0, n);
-  Integrator::predict(p.y, m0, n);
-  Integrator::predict(p.th, m0, n);
+  predictRange<Integrator>(p.x, m0, n);
+  predictRange<Integrator>(p.y, m0, n);
+  predictRange<Integrator>(p.th, m0, n);
 
   computeGeometry(w, geometry_, range, 0, n);
   broadphase_.findPairs(geometry_.boxes, p.id.data(), m0, cell_size_, pairs_);
@@ -44,9 +44,9 @@ void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
   gatherForces(p, next_contacts_.data(), next_contacts_.size());
 
   const double dt = w.params.dt;
-  integrator.correct(p.x, p.fx.data(), p.inv_mass.data(), w.params.gravity.x(), dt, m0, n);
-  integrator.correct(p.y, p.fy.data(), p.inv_mass.data(), w.params.gravity.y(), dt, m0, n);
-  integrator.correct(p.th, p.tau.data(), p.inv_inertia.data(), 0.0, dt, m0, n);
+  correctRange(integrator, p.x, p.fx.data(), p.inv_mass.data(), w.params.gravity.x(), dt, m0, n);
+  correctRange(integrator, p.y, p.fy.data(), p.inv_mass.data(), w.params.gravity.y(), dt, m0, n);
+  correctRange(integrator, p.th, p.tau.data(), p.inv_inertia.data(), 0.0, dt, m0, n);
 
   w.contacts.swap(next_contacts_);
   ++w.step;

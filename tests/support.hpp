@@ -22,6 +22,16 @@ inline ModelParams bareParams() {
   return p;
 }
 
+// A particle's core as a segment (a rod's two end points).
+struct Core {
+  Vec2 p0, p1;
+};
+inline Core coreOf(const World& w, int i) {
+  Core c;
+  coreSegment(w, i, c.p0, c.p1);
+  return c;
+}
+
 inline double rodMass(const World& w, double d) { return w.params.density * areaMoments(makeRod(d)).area; }
 
 // Hertz head-on references (model.md).

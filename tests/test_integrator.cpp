@@ -21,9 +21,9 @@ double oscillatorError(const Integrator& integ, double dt, bool gear_start) {
   double force = 0.0;
   const double inv = 1.0;
   for (int s = 0; s < steps; ++s) {
-    Integrator::predict(r, 0, 1);
+    predictRange<Integrator>(r, 0, 1);
     force = -r[0][0];
-    integ.correct(r, &force, &inv, 0.0, dt, 0, 1);
+    correctRange(integ, r, &force, &inv, 0.0, dt, 0, 1);
   }
   return std::abs(r[0][0] - std::cos(2.0));
 }

@@ -6,22 +6,12 @@
 
 #include "contact_geometry.hpp"
 #include "random_pile.hpp"
+#include "support.hpp"
 
 using namespace rods;
 
-namespace {
-
-struct Core {
-  Vec2 p0, p1;
-};
-
-Core coreOf(const World& w, int i) {
-  Core c;
-  coreSegment(w, i, c.p0, c.p1);
-  return c;
-}
-
-}  // namespace
+using test::Core;
+using test::coreOf;
 
 TEST_CASE("a random pile is dense, tilted, without overlaps, every rod supported", "[random_pile]") {
   RandomPileSpec spec;

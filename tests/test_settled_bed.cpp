@@ -8,23 +8,13 @@
 #include "contact_geometry.hpp"
 #include "graph_stepper.hpp"
 #include "random_pile.hpp"
+#include "support.hpp"
 #include "settled_bed.hpp"
 
 using namespace rods;
 
-namespace {
-
-struct Core {
-  Vec2 p0, p1;
-};
-
-Core coreOf(const World& w, int i) {
-  Core c;
-  coreSegment(w, i, c.p0, c.p1);
-  return c;
-}
-
-}  // namespace
+using test::Core;
+using test::coreOf;
 
 TEST_CASE("tiles of a bed side by side, every other one mirrored", "[settled_bed]") {
   RandomPileSpec spec;
