@@ -116,6 +116,32 @@ def main():
         rc, log = run([os.path.join(apps, "campaign_table.py"), bare])
         check(rc != 0 and "rods analyze" in log, "campaign_table.py without /analysis fails")
 
+        # The run-time study's table: three settings of d = 5, Bo = 0, seeds 1-3. Gear 5e-6 (the
+        # reference, 4 s per run) and Verlet 2e-5 (1 s) hold the same analyses, so nothing
+        # differs; Gear 2e-5 (1 s) has its bulk fraction raised by 0.1 (spread 0 across seeds
+        # in both: a certain difference).
+        import h5py
+        settings = [("gear", 5e-6, 0.0, 4.0), ("verlet", 2e-5, 0.0, 1.0), ("gear", 2e-5, 0.1, 1.0)]
+        accuracy = []
+        for integ, dt, shift, wall in settings:
+            for seed in (1, 2, 3):
+                path = make_test_runs.write_run(os.path.join(tmp, f"acc_{integ}_{dt:g}_s{seed}.h5"), 5, 0.0, seed)
+                with h5py.File(path, "r+") as f:
+                    f["scene"].attrs["integration.integrator"] = integ
+                    f["scene"].attrs["integration.dt"] = dt
+                    f["analysis"].attrs["bulk_fraction"] = 0.7 + 0.01 * seed + shift
+                    f["final"].attrs["wall_seconds"] = wall
+                accuracy.append(path)
+        rc, log = run([os.path.join(apps, "accuracy_table.py")] + accuracy)
+        rows = [line for line in log.splitlines() if line.startswith("| ")]
+        check(rc == 0 and len(rows) == 4, f"accuracy_table.py prints a header and 3 rows: {log[-800:]}")
+        check(len(rows) == 4 and rows[1].startswith("| 0 | gear | 5e-06 | 3 | 0.72 ± 0.01 |")
+              and rows[1].endswith("| 4 ± 0 | (reference) |"), f"accuracy_table.py: the reference row first: {rows}")
+        check(len(rows) == 4 and rows[2].startswith("| 0 | gear | 2e-05 | 3 | 0.82 ± 0.01 (p = ")
+              and rows[2].endswith("| 1 ± 0 | bulk phi |"), f"accuracy_table.py: the shifted fraction differs: {rows}")
+        check(len(rows) == 4 and rows[3].startswith("| 0 | verlet | 2e-05 | 3 |") and rows[3].endswith("| none found |"),
+              f"accuracy_table.py: equal analyses do not differ: {rows}")
+
         if os.environ.get("RODS_FIGURES_KEEP"):
             import shutil
             keep = os.environ["RODS_FIGURES_KEEP"]
