@@ -100,8 +100,9 @@ World tileSideBySide(const World& tile, double d, int tiles) {
     for (int i = p.first_mobile; i < p.size(); ++i) {
       const double x = mirror ? width - p.x[0][i] : p.x[0][i];
       const Vec2 v = p.velocity(i, dt);
-      w.addParticle(rod, Vec2(t * width + x, p.y[0][i]), mirror ? -p.th[0][i] : p.th[0][i],
-                    Vec2(mirror ? -v.x() : v.x(), v.y()), mirror ? -p.angularVelocity(i, dt) : p.angularVelocity(i, dt));
+      const double sign = mirror ? -1.0 : 1.0;  // a mirror flips x velocity, angle and spin
+      w.addParticle(rod, Vec2(t * width + x, p.y[0][i]), sign * p.th[0][i], Vec2(sign * v.x(), v.y()),
+                    sign * p.angularVelocity(i, dt));
     }
   }
   return w;
@@ -124,8 +125,7 @@ World settledBed(int count, double d, double bo, const std::string& cache_dir, d
   } else {
     const int tiles = (count + kLargestDirectPile - 1) / kLargestDirectPile;
     if (tiles > 1 && count % tiles == 0) {
-      bool unused;
-      const World tile = settledBed(count / tiles, d, bo, cache_dir, mu, &unused, kind);
+      const World tile = settledBed(count / tiles, d, bo, cache_dir, mu, nullptr, kind);
       w = tileSideBySide(tile, d, tiles);
       settle(w, 0.1, w.params.dt);  // closes the seams (one wall thickness wide), builds the new springs
     } else {
