@@ -109,7 +109,7 @@ std::string finalCheckpointOf(const std::string& path) {
   for (const std::string& file : folder.newestFirst()) {
     try {
       const Checkpoint c = readCheckpoint(file);
-      if (hex64(stateHash(c.world)) == hash) return file;
+      if (hex64(stateHash(c.world, c.contacts)) == hash) return file;
     } catch (const CheckpointError&) {
       continue;  // a damaged older file: keep looking
     }
@@ -281,10 +281,10 @@ Packing packingToAnalyse(const std::string& path, const AveragingRequest& averag
     p = readStoredPacking(f, path, report);
   } else if (averaging.seconds > 0) {
     Checkpoint c = readCheckpoint(finalCheckpointOf(path));
-    p = averaging.automatic ? balancedAveragedPacking(c.world, averaging.seconds, kMaxAveragingWindow,
+    p = averaging.automatic ? balancedAveragedPacking(c.world, c.contacts, averaging.seconds, kMaxAveragingWindow,
                                                       kAveragingTolerance, averaging.threads, report,
                                                       averaging.on_window)
-                            : averagedPacking(c.world, averaging.seconds, averaging.threads, report);
+                            : averagedPacking(c.world, c.contacts, averaging.seconds, averaging.threads, report);
     std::string final_hash;
     {
       const h5::File f(path, h5::File::ReadOnly);

@@ -1,6 +1,7 @@
 #include "averaged_packing.hpp"
 
 #include <string>
+#include <utility>
 
 #include "graph_loop_stepper.hpp"
 #include "stop_signals.hpp"
@@ -10,7 +11,9 @@ namespace rods {
 namespace {
 
 AveragingStepper graphStepper(int threads) {
-  return [threads](World& w) { return std::make_unique<GraphLoopStepper>(w, GraphOptions{threads}); };
+  return [threads](World& w, ContactList history) {
+    return std::make_unique<GraphLoopStepper>(w, GraphOptions{threads}, std::move(history));
+  };
 }
 
 void throwOnStopSignal(std::uint64_t step, std::uint64_t steps) {
@@ -21,13 +24,14 @@ void throwOnStopSignal(std::uint64_t step, std::uint64_t steps) {
 
 }  // namespace
 
-analysis::Packing averagedPacking(World& w, double seconds, int threads, AveragingReport& report) {
-  return averagedPacking(w, seconds, graphStepper(threads), throwOnStopSignal, report);
+analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds, int threads, AveragingReport& report) {
+  return averagedPacking(w, contacts, seconds, graphStepper(threads), throwOnStopSignal, report);
 }
 
-analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double max_window, double tolerance,
-                                          int threads, AveragingReport& report, const WindowDone& on_window) {
-  return balancedAveragedPacking(w, first_seconds, max_window, tolerance, graphStepper(threads), throwOnStopSignal,
+analysis::Packing balancedAveragedPacking(World& w, ContactList& contacts, double first_seconds, double max_window,
+                                          double tolerance, int threads, AveragingReport& report,
+                                          const WindowDone& on_window) {
+  return balancedAveragedPacking(w, contacts, first_seconds, max_window, tolerance, graphStepper(threads), throwOnStopSignal,
                                  report, on_window);
 }
 

@@ -6,9 +6,9 @@
 
 namespace rods {
 
-analysis::Packing averagedPacking(World& w, double seconds, int threads, AveragingReport& report);
+analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds, int threads, AveragingReport& report);
 
-analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double max_window, double tolerance,
+analysis::Packing balancedAveragedPacking(World& w, ContactList& contacts, double first_seconds, double max_window, double tolerance,
                                           int threads, AveragingReport& report, const WindowDone& on_window = {});
 
 }  // namespace rods

@@ -15,12 +15,14 @@ class CheckpointKeeper final : public DepositionObserver {
   // `out`: the run file (flushed before each checkpoint; its row and snapshot counts go in it).
   CheckpointKeeper(const std::string& run_dir, RunFile& out, std::string scene_toml, int keep,
                    CheckpointHooks hooks = {});
-  void started(const World& w, const RunProgress& pr, bool fresh) override;
+  void started(const World& w, const ContactList& contacts, const RunProgress& pr, bool fresh) override;
   // Keeps the state; throws NoSpace, after a checkpoint of it, when the disk runs low.
-  void goodState(const World& w, const RunProgress& pr, bool stopping) override;
-  void checkpointDue(const World& w, const RunProgress& pr) override { write(w, pr); }
+  void goodState(const World& w, const ContactList& contacts, const RunProgress& pr, bool stopping) override;
+  void checkpointDue(const World& w, const ContactList& contacts, const RunProgress& pr) override {
+    write(w, contacts, pr);
+  }
   // The last good state when a guard tripped, else this one.
-  void finished(const World& w, const RunProgress& pr, const LoopOutcome& end) override;
+  void finished(const World& w, const ContactList& contacts, const RunProgress& pr, const LoopOutcome& end) override;
 
   // The newest checkpoint written (empty: none yet).
   const std::string& lastFile() const { return last_file_; }
@@ -28,9 +30,9 @@ class CheckpointKeeper final : public DepositionObserver {
   std::uint64_t goodStep() const { return good_world_.step; }
 
  private:
-  void write(const World& w, const RunProgress& pr);
+  void write(const World& w, const ContactList& contacts, const RunProgress& pr);
   // Why the run must stop for room (empty: there is enough).
-  std::string lowOnRoom(const World& w) const;
+  std::string lowOnRoom(const World& w, const ContactList& contacts) const;
 
   CheckpointFolder folder_;
   RunFile& out_;
@@ -40,6 +42,7 @@ class CheckpointKeeper final : public DepositionObserver {
   // Copied at every series row: a guard that trips has no other way back to it. Assignment
   // reuses the copy's storage, so this is a copy of the arrays, not an allocation.
   World good_world_;
+  ContactList good_contacts_;
   RunProgress good_progress_;
 };
 

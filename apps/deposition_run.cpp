@@ -77,6 +77,7 @@ struct Session {
   SceneConfig scene;
   DepositionSpec spec;
   World world;
+  ContactList contacts;  // the state's at the start (a checkpoint's); the stepper owns them after
   Feeder feeder;
   RunProgress progress;
   std::string out_dir;
@@ -112,7 +113,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   GraphOptions go;
   go.threads = opt.threads >= 0 ? opt.threads : s.spec.threads;
   go.analysis = s.spec.output.in_situ;  // the analysis node exists only when asked for
-  GraphLoopStepper stepper(s.world, go);
+  GraphLoopStepper stepper(s.world, go, std::move(s.contacts));
   DepositionLoop::Settings settings = s.spec.loopSettings();
   if (opt.quiet) settings.progress_every_seconds = 0;
   DepositionLoop loop(settings, s.world, s.feeder, s.progress, stepper);
@@ -233,7 +234,7 @@ DepositionResult runDeposition(const SceneConfig& scene, const DepositionOptions
   const RunLock lock(opt.out_dir, "deposit");
   clearForNewRun(opt.out_dir, opt.overwrite);
   World w = spec.world();
-  Session s{scene, spec, w, spec.feeder(w), RunProgress{}, opt.out_dir};
+  Session s{scene, spec, w, {}, spec.feeder(w), RunProgress{}, opt.out_dir};
   s.progress.run_id = newRunId();
   s.feeder.feed(s.world, 0.0);
   for (int i = s.world.particles.first_mobile; i < s.world.particles.size(); ++i)
@@ -376,7 +377,7 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
 
   // A finished run (its final state is this checkpoint's) continues only if a stop setting now
   // lets it; otherwise nothing is touched.
-  if (!run.final_hash.empty() && run.final_hash == hex64(stateHash(ck.world))) {
+  if (!run.final_hash.empty() && run.final_hash == hex64(stateHash(ck.world, ck.contacts))) {
     if (const std::string why = spec.loopSettings().stop.reasonAt(ck.progress, ck.world); !why.empty()) {
       DepositionResult res;
       res.already_finished = true;
@@ -391,7 +392,7 @@ DepositionResult resumeDeposition(const std::string& path, const std::vector<std
     }
   }
 
-  Session s{scene, spec, std::move(ck.world), Feeder(FeedSpec{}, 0), ck.progress, run_dir};
+  Session s{scene, spec, std::move(ck.world), std::move(ck.contacts), Feeder(FeedSpec{}, 0), ck.progress, run_dir};
   s.feeder = spec.feeder(s.world);
   s.feeder.restore(s.progress.feeder_inserted, s.progress.feeder_random);
   const std::unique_ptr<RunFile> out = reopenRunFile(run, scene, s.progress, s.world.step);

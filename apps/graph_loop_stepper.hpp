@@ -3,14 +3,17 @@
 #include "graph_stepper.hpp"
 #include "loop_stepper.hpp"
 
+#include <utility>
+
 namespace rods {
 
 class GraphLoopStepper final : public LoopStepper {
  public:
-  GraphLoopStepper(World& w, const GraphOptions& options) : stepper_(w, options), in_situ_(options.analysis) {}
+  GraphLoopStepper(World& w, const GraphOptions& options, ContactList history = {})
+      : stepper_(w, options, std::move(history)), in_situ_(options.analysis) {}
   void step() override { stepper_.step(); }
   void particlesChanged() override { stepper_.particlesChanged(); }
-  void syncWorld() override { stepper_.syncWorld(); }
+  const ContactList& contacts() const override { return stepper_.contacts(); }
   const StepStats& lastStats() const override { return stepper_.lastStats(); }
   // The in-situ columns when the stepper was made with GraphOptions::analysis (output.in_situ).
   std::optional<InSituColumns> inSitu(int rods) const override {

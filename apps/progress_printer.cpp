@@ -61,7 +61,7 @@ void ProgressPrinter::feedBehind(double achieved, double requested, double time)
                achieved, requested, time);
 }
 
-void ProgressPrinter::finished(const World&, const RunProgress&, const LoopOutcome& end) {
+void ProgressPrinter::finished(const World&, const ContactList&, const RunProgress&, const LoopOutcome& end) {
   if (!quiet_ && tty_ && end.kind != LoopOutcome::Kind::Unstable) std::printf("\n");
 }
 

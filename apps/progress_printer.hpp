@@ -11,7 +11,7 @@ class ProgressPrinter final : public DepositionObserver {
   explicit ProgressPrinter(bool quiet);
   void progress(const LoopStatus& st) override;
   void feedBehind(double achieved, double requested, double time) override;
-  void finished(const World&, const RunProgress&, const LoopOutcome& end) override;
+  void finished(const World&, const ContactList&, const RunProgress&, const LoopOutcome& end) override;
 
  private:
   bool quiet_, tty_;

@@ -49,14 +49,14 @@ ScalingResult runScalingBench(const ScalingBenchOptions& o) {
                  o.bond_number, r.bed_file.c_str());
     std::fflush(stderr);
   }
-  const World bed = settledBed(o.count, o.aspect_ratio, o.bond_number, cache, 0.5, &r.bed_built, o.bed);
-  r.rods = bed.particles.mobileCount();
+  const WorldState bed = settledBed(o.count, o.aspect_ratio, o.bond_number, cache, 0.5, &r.bed_built, o.bed);
+  r.rods = bed.world.particles.mobileCount();
   using clock = std::chrono::steady_clock;
   for (int t : threads) {
-    World w = bed;
+    World w = bed.world;
     GraphOptions go;
     go.threads = t;
-    GraphStepper stepper(w, go);
+    GraphStepper stepper(w, go, bed.contacts);
     stepper.run(20);  // warm-up: buffers sized, threads started
     ScalingPoint p;
     p.threads = t;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "graph_stepper.hpp"
 #include "packed_bed.hpp"
@@ -35,13 +36,14 @@ namespace {
 constexpr double kCoarseDt = 2e-5;
 
 // Steps the bed `seconds` at step `dt`, then sets the paper's step back and the clock to zero.
-void settle(World& w, double seconds, double dt) {
+void settle(WorldState& bed, double seconds, double dt) {
+  World& w = bed.world;
   const double paper_dt = w.params.dt;
   changeTimeStep(w, dt);
   {
-    GraphStepper s(w);
+    GraphStepper s(w, {}, std::move(bed.contacts));
     s.run(static_cast<std::uint64_t>(seconds / dt + 0.5));
-    s.syncWorld();
+    bed.contacts = s.contacts();
   }
   changeTimeStep(w, paper_dt);
   w.step = 0;
@@ -58,25 +60,26 @@ double depositedSettleSeconds(int count) { return 2.5 * std::sqrt(count / 1500.0
 // 24000-rod pile directly would take about 40 minutes on one core.
 constexpr int kLargestDirectPile = 6000;
 
-World depositedPile(int count, double d, double bo, const ModelParams& p) {
+WorldState depositedPile(int count, double d, double bo, const ModelParams& p) {
   RandomPileSpec spec;
   spec.count = count;
   spec.aspect_ratio = d;
   spec.bond_number = bo;
   spec.tries = 512;  // area fraction 0.72 as built at d = 5, 0.78 after settling
-  World w = makeRandomPile(spec, p);
+  WorldState bed{makeRandomPile(spec, p), {}};
+  World& w = bed.world;
   // Each rod rests on one point as built: the pile topples into place, with rods falling at up
   // to about 10 w/s. The coarse step resolves cohesion's switch-on only for gap speeds up to
   // 2 d_c / dt = 10 w/s (docs/model.md), so the pile settles without it; the cohesion is then
   // switched on for 0.1 s at the paper's step.
   const double cohesion = w.params.cohesion_force;
   w.params.cohesion_force = 0.0;
-  settle(w, depositedSettleSeconds(count), kCoarseDt);
+  settle(bed, depositedSettleSeconds(count), kCoarseDt);
   if (cohesion > 0.0) {
     w.params.cohesion_force = cohesion;
-    settle(w, 0.1, w.params.dt);
+    settle(bed, 0.1, w.params.dt);
   }
-  return w;
+  return bed;
 }
 
 }  // namespace
@@ -108,34 +111,35 @@ World tileSideBySide(const World& tile, double d, int tiles) {
   return w;
 }
 
-World settledBed(int count, double d, double bo, const std::string& cache_dir, double mu, bool* built, BedKind kind) {
+WorldState settledBed(int count, double d, double bo, const std::string& cache_dir, double mu, bool* built,
+                      BedKind kind) {
   const std::string path = settledBedFile(count, d, bo, cache_dir, mu, kind);
   if (built) *built = false;
   if (std::filesystem::exists(path)) return loadWorldBinary(path);
   ModelParams p;
   p.mu = mu;
-  World w;
+  WorldState bed;
   if (kind == BedKind::Brick) {
     PackedBedSpec spec;
     spec.count = count;
     spec.aspect_ratio = d;
     spec.bond_number = bo;
-    w = makePackedBed(spec, p);
-    settle(w, 0.2, kCoarseDt);  // the weight compresses the contacts; the compression wave decays
+    bed.world = makePackedBed(spec, p);
+    settle(bed, 0.2, kCoarseDt);  // the weight compresses the contacts; the compression wave decays
   } else {
     const int tiles = (count + kLargestDirectPile - 1) / kLargestDirectPile;
     if (tiles > 1 && count % tiles == 0) {
-      const World tile = settledBed(count / tiles, d, bo, cache_dir, mu, nullptr, kind);
-      w = tileSideBySide(tile, d, tiles);
-      settle(w, 0.1, w.params.dt);  // closes the seams (one wall thickness wide), builds the new springs
+      const WorldState tile = settledBed(count / tiles, d, bo, cache_dir, mu, nullptr, kind);
+      bed.world = tileSideBySide(tile.world, d, tiles);
+      settle(bed, 0.1, bed.world.params.dt);  // closes the seams (one wall thickness wide), builds the new springs
     } else {
-      w = depositedPile(count, d, bo, p);
+      bed = depositedPile(count, d, bo, p);
     }
   }
   std::filesystem::create_directories(cache_dir);
-  saveWorldBinary(w, path);
+  saveWorldBinary(bed, path);
   if (built) *built = true;
-  return w;
+  return bed;
 }
 
 }  // namespace rods

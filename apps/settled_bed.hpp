@@ -25,8 +25,9 @@ BedKind parseBedKind(const std::string& name);
 // The bed of `count` rods of aspect ratio d at Bond number bo (friction mu), loaded from
 // cache_dir when there, else built and saved there (the folder is created). `built` (if given)
 // says which.
-World settledBed(int count, double d, double bo, const std::string& cache_dir, double mu = 0.5,
-                 bool* built = nullptr, BedKind kind = BedKind::Deposited);
+// The bed comes with its contacts and springs: start a stepper from both.
+WorldState settledBed(int count, double d, double bo, const std::string& cache_dir, double mu = 0.5,
+                      bool* built = nullptr, BedKind kind = BedKind::Deposited);
 
 // `tiles` copies of the bed `tile` (rods of aspect ratio d in makeRandomPile's box, 20 d wide)
 // side by side in a box `tiles` times wider, every other copy mirrored (x -> 20 d - x, angle and

@@ -12,7 +12,7 @@
 
 namespace rods::bench {
 
-inline World settledBed(int count, double d, double bo, double mu = 0.5, BedKind kind = BedKind::Deposited) {
+inline WorldState settledBed(int count, double d, double bo, double mu = 0.5, BedKind kind = BedKind::Deposited) {
   const char* env = std::getenv("RODS_BED_CACHE");
   return rods::settledBed(count, d, bo, env ? std::string(env) : std::string(RODS_BED_CACHE_DIR), mu, nullptr, kind);
 }

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <utility>
 
 #include "bed_cache.hpp"
 #include "graph_stepper.hpp"
@@ -20,17 +21,17 @@ constexpr double kDefaultIntervalSeconds = 600.0;
 
 // The 6000-rod bed is the cached settled one; 100000 rods would take minutes to settle, so that
 // one is a brick lattice run for 200 steps (its rows rest on each other: 2-3 contacts per rod).
-World bed(int n) {
+WorldState bed(int n) {
   if (n <= 24000) return bench::settledBed(n, 5.0, 1e4, 0.5, BedKind::Brick);
   PackedBedSpec spec;
   spec.count = n;
   spec.aspect_ratio = 5.0;
   spec.bond_number = 1e4;
-  World w = makePackedBed(spec);
-  GraphStepper s(w);
-  s.run(200);
-  s.syncWorld();
-  return w;
+  WorldState s{makePackedBed(spec), {}};
+  GraphStepper stepper(s.world);
+  stepper.run(200);
+  s.contacts = stepper.contacts();
+  return s;
 }
 
 // Emptied first: a newer checkpoint left by another benchmark would make keep = 1 delete ours.
@@ -50,20 +51,18 @@ RunProgress progressFor(const World& w) {
 }
 
 void BM_CheckpointWrite(benchmark::State& state) {
-  World w = bed(static_cast<int>(state.range(0)));
-  GraphStepper stepper(w);
+  WorldState start = bed(static_cast<int>(state.range(0)));
+  World& w = start.world;
+  GraphStepper stepper(w, {}, std::move(start.contacts));
   stepper.step();
   CheckpointFolder folder(scratchDir());
   const RunProgress pr = progressFor(w);
   std::string path;
-  for (auto _ : state) {
-    stepper.syncWorld();
-    path = folder.write(w, pr, "[scene]", 1);
-  }
+  for (auto _ : state) path = folder.write(w, stepper.contacts(), pr, "[scene]", 1);
   const double bytes = double(std::filesystem::file_size(path));
   state.counters["file_MB"] = bytes / 1e6;
   state.counters["bytes_per_rod"] = bytes / w.particles.mobileCount();
-  state.counters["contacts_per_rod"] = double(w.contacts.size()) / w.particles.mobileCount();
+  state.counters["contacts_per_rod"] = double(stepper.contacts().size()) / w.particles.mobileCount();
   state.counters["write_MB_per_s"] = benchmark::Counter(bytes / 1e6, benchmark::Counter::kIsIterationInvariantRate);
   // 100 * (seconds per write) / interval: an inverted rate gives seconds per iteration / value.
   state.counters["overhead_percent_at_10min"] =
@@ -72,9 +71,9 @@ void BM_CheckpointWrite(benchmark::State& state) {
 }
 
 void BM_CheckpointRead(benchmark::State& state) {
-  World w = bed(static_cast<int>(state.range(0)));
+  const WorldState s = bed(static_cast<int>(state.range(0)));
   const std::string path = scratchDir() + "/read.h5";
-  writeCheckpoint(path, w, progressFor(w), "[scene]");
+  writeCheckpoint(path, s.world, s.contacts, progressFor(s.world), "[scene]");
   for (auto _ : state) benchmark::DoNotOptimize(readCheckpoint(path));
   state.counters["read_MB_per_s"] = benchmark::Counter(double(std::filesystem::file_size(path)) / 1e6,
                                                        benchmark::Counter::kIsIterationInvariantRate);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <utility>
 
 #include "bed_cache.hpp"
 #include "feeder.hpp"
@@ -41,7 +42,8 @@ void BM_Deposit(benchmark::State& state) {
   const double d = static_cast<double>(state.range(1));
   const bool fixed = state.range(2) == 1;
   const Case what = static_cast<Case>(state.range(3));
-  World w = bench::settledBed(n, d, 0.0, 0.5, BedKind::Brick);
+  WorldState start = bench::settledBed(n, d, 0.0, 0.5, BedKind::Brick);
+  World& w = start.world;
   FeedSpec f;
   f.count = n + 100000;
   f.aspect_ratio = d;
@@ -58,7 +60,7 @@ void BM_Deposit(benchmark::State& state) {
   GraphOptions o;
   o.threads = 1;
   if (const char* k = std::getenv("RODS_BENCH_SKIN")) o.skin = std::atof(k);
-  GraphStepper stepper(w, o);
+  GraphStepper stepper(w, o, std::move(start.contacts));
   const auto feedAndStep = [&] {
     if (feeder.feed(w, w.time) > 0) stepper.particlesChanged();
     stepper.step();

@@ -15,8 +15,8 @@ using namespace rods;
 
 namespace {
 
-const World& bed(int n, double d, double bo, BedKind kind = BedKind::Deposited) {
-  static std::map<std::tuple<int, double, double, BedKind>, World> cache;
+const WorldState& bed(int n, double d, double bo, BedKind kind = BedKind::Deposited) {
+  static std::map<std::tuple<int, double, double, BedKind>, WorldState> cache;
   const auto key = std::make_tuple(n, d, bo, kind);
   auto it = cache.find(key);
   if (it == cache.end()) it = cache.emplace(key, bench::settledBed(n, d, bo, 0.5, kind)).first;
@@ -47,14 +47,15 @@ void BM_GraphStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double d = static_cast<double>(state.range(1));
   const double bo = static_cast<double>(state.range(2));
-  World w = bed(n, d, bo, state.range(4) == 1 ? BedKind::Brick : BedKind::Deposited);
+  const WorldState& start = bed(n, d, bo, state.range(4) == 1 ? BedKind::Brick : BedKind::Deposited);
+  World w = start.world;
   GraphOptions o;
   o.threads = static_cast<int>(state.range(3));
   // Layout experiments; results do not depend on either.
   if (const char* c = std::getenv("RODS_BENCH_CELL")) o.cell_size = std::atof(c);
   if (const char* b = std::getenv("RODS_BENCH_BANDS_PER_THREAD")) o.bands_per_thread = std::atoi(b);
   if (const char* k = std::getenv("RODS_BENCH_SKIN")) o.skin = std::atof(k);
-  GraphStepper stepper(w, o);
+  GraphStepper stepper(w, o, start.contacts);
   state.counters["bands"] = stepper.bandCount();
   const std::uint64_t findings_before = stepper.pairFindings();
   timeSteps(state, w, stepper, double(stepper.memoryBytes()));
@@ -67,8 +68,9 @@ void BM_SerialStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double d = static_cast<double>(state.range(1));
   const double bo = static_cast<double>(state.range(2));
-  World w = bed(n, d, bo, state.range(3) == 1 ? BedKind::Brick : BedKind::Deposited);
-  SerialStepper stepper(w);
+  const WorldState& start = bed(n, d, bo, state.range(3) == 1 ? BedKind::Brick : BedKind::Deposited);
+  World w = start.world;
+  SerialStepper stepper(w, {}, start.contacts);
   timeSteps(state, w, stepper, 0.0);
 }
 
@@ -77,14 +79,15 @@ void BM_SerialStep(benchmark::State& state) {
 // 1 = cohesion off (no cohesion nodes), 2 = friction off (no spring nodes, the frictionless law),
 // 3 = everything on plus the in-situ analysis nodes.
 void BM_GraphPruning(benchmark::State& state) {
-  World w = bed(6000, 5, 10000, BedKind::Brick);  // the bed of the published pruning table
+  const WorldState& start = bed(6000, 5, 10000, BedKind::Brick);  // the bed of the published pruning table
+  World w = start.world;
   GraphOptions o;
   o.threads = 1;
   const int variant = static_cast<int>(state.range(0));
   if (variant == 1) w.params.cohesion_force = 0;
   if (variant == 2) w.params.mu = 0;
   o.analysis = variant == 3;
-  GraphStepper stepper(w, o);
+  GraphStepper stepper(w, o, start.contacts);
   state.counters["nodes"] = double(stepper.nodeNames().size());
   timeSteps(state, w, stepper, double(stepper.memoryBytes()));
 }

@@ -1,6 +1,7 @@
 #pragma once
 // One feature contact: geometry from the narrowphase, spring history, and the force it carries.
 #include <cstdint>
+#include <vector>
 
 namespace rods {
 
@@ -14,5 +15,10 @@ struct Contact {
   double fx = 0, fy = 0;  // force on a (b gets the opposite)
   double tau_a = 0, tau_b = 0;  // torques on a and b
 };
+
+// A state's feature contacts, sorted by key: they carry the tangential springs, so they are part
+// of the state. The stepper that advances a World owns them (SerialStepper::contacts,
+// GraphStepper::contacts); checkpoints and run files store them beside the World.
+using ContactList = std::vector<Contact>;
 
 }  // namespace rods

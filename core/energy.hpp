@@ -15,7 +15,7 @@ struct EnergyBudget {
   double total() const { return kinetic + gravity + elastic + cohesion + spring; }
 };
 
-// Reads world.contacts: call GraphStepper::syncWorld first when stepping with the graph.
-EnergyBudget energyBudget(const World& w);
+// `contacts`: the state's (the stepper's contacts()).
+EnergyBudget energyBudget(const World& w, const ContactList& contacts);
 
 }  // namespace rods

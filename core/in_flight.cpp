@@ -12,10 +12,10 @@ namespace {
 // Union-find over particles; every wall shares the root 0, which stays a root.
 struct Supports {
   std::vector<int> parent;
-  explicit Supports(const World& w) : parent(static_cast<std::size_t>(w.particles.size())) {
+  Supports(const World& w, const ContactList& contacts) : parent(static_cast<std::size_t>(w.particles.size())) {
     const ParticleStore& p = w.particles;
     for (int i = 0; i < p.size(); ++i) parent[i] = i < p.first_mobile ? 0 : i;
-    for (const Contact& c : w.contacts)
+    for (const Contact& c : contacts)
       if (c.delta >= -w.params.cohesion_range) join(c.a, c.b);  // touching, not merely detected
   }
   int root(int i) {
@@ -39,14 +39,14 @@ struct Supports {
 
 }  // namespace
 
-int rodsInFlight(const World& w) {
-  Supports s(w);
+int rodsInFlight(const World& w, const ContactList& contacts) {
+  Supports s(w, contacts);
   return s.unsupported(w);
 }
 
-int rodsInFlightAtEnd(const World& w) {
+int rodsInFlightAtEnd(const World& w, const ContactList& contacts) {
   const ParticleStore& p = w.particles;
-  Supports s(w);
+  Supports s(w, contacts);
   const double g = w.params.gravity.norm();
   const double slow = 2.0 * g * kRestingGap;  // the squared speed of a hop kRestingGap high
   // Join slow unsupported rods to what lies within the gap, until nothing more joins (a rod may

@@ -5,9 +5,9 @@
 namespace rods {
 
 // Rods not joined to the walls through a chain of contacts that touch (or lie within the cohesion
-// range): the landing test during a run. Uses w.contacts (synced). A rod between two of its
-// micro-bounces on the deposit counts, for that instant, as in flight.
-int rodsInFlight(const World& w);
+// range), judged by the state's `contacts`: the landing test during a run. A rod between two of
+// its micro-bounces on the deposit counts, for that instant, as in flight.
+int rodsInFlight(const World& w, const ContactList& contacts);
 
 // Gaps up to this (in w) still join a rod to what lies under it in the verdict on a final state.
 inline constexpr double kRestingGap = 0.01;
@@ -18,6 +18,6 @@ inline constexpr double kRestingGap = 0.01;
 // flight (seen at the end of a d = 10 run whose KE had fallen 4 decades: 0.05 w/s up, no contact);
 // a falling rod is. Rods are tested by their core segment, other shapes by their centre (so a
 // resting polygon may count as in flight).
-int rodsInFlightAtEnd(const World& w);
+int rodsInFlightAtEnd(const World& w, const ContactList& contacts);
 
 }  // namespace rods

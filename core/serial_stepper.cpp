@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 namespace rods {
 
 using laws::CundallStrack;
 using laws::NoFriction;
 
-SerialStepper::SerialStepper(World& world, StepperOptions options) : w_(world) {
+SerialStepper::SerialStepper(World& world, StepperOptions options, ContactList history)
+    : w_(world), contacts_(std::move(history)) {
   const ModelParams& p = w_.params;
   if (!(p.dt > 0.0)) throw std::invalid_argument("dt must be > 0");
   cell_size_ = broadphaseCellSize(w_, options.cell_size);
@@ -38,7 +40,7 @@ void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
   next_contacts_.clear();
   NarrowphaseStats np;
   narrowphase(w, geometry_, pairs_.data(), 0, pairs_.size(), range, next_contacts_, np);
-  if constexpr (Law::kFriction) carrySprings(w.contacts, next_contacts_.data(), next_contacts_.size());
+  if constexpr (Law::kFriction) carrySprings(contacts_, next_contacts_.data(), next_contacts_.size());
   evaluateForces(w, law, next_contacts_.data(), 0, next_contacts_.size());
   if constexpr (kCohesion) applyCohesion(w, next_contacts_.data(), 0, next_contacts_.size());
   gatherForces(p, next_contacts_.data(), next_contacts_.size());
@@ -48,7 +50,7 @@ void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
   correctRange(integrator, p.y, p.fy.data(), p.inv_mass.data(), w.params.gravity.y(), dt, m0, n);
   correctRange(integrator, p.th, p.tau.data(), p.inv_inertia.data(), 0.0, dt, m0, n);
 
-  w.contacts.swap(next_contacts_);
+  contacts_.swap(next_contacts_);
   ++w.step;
   w.time = static_cast<double>(w.step) * dt;
   stats_ = StepStats{pairs_.size(), np.contacts, np.core_crossings, np.max_overlap};

@@ -25,12 +25,15 @@ struct StepStats {
 
 class SerialStepper {
  public:
-  explicit SerialStepper(World& world, StepperOptions options = {});
+  // `history`: the state's contacts (a checkpoint's), whose springs the first step carries on.
+  explicit SerialStepper(World& world, StepperOptions options = {}, ContactList history = {});
   void step();
   void run(std::uint64_t steps) {
     for (std::uint64_t s = 0; s < steps; ++s) step();
   }
   const StepStats& lastStats() const { return stats_; }
+  // The state's contacts after the last step, sorted by key (this stepper owns them).
+  const ContactList& contacts() const { return contacts_; }
   // Call after adding particles to the world between steps.
   void particlesChanged();
 
@@ -45,7 +48,8 @@ class SerialStepper {
   WorldGeometry geometry_;
   CellBroadphase broadphase_;
   std::vector<std::uint64_t> pairs_;
-  std::vector<Contact> next_contacts_;
+  ContactList contacts_;
+  ContactList next_contacts_;
   StepStats stats_;
   int laid_out_for_ = -1;
 };

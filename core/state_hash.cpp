@@ -4,7 +4,7 @@
 
 namespace rods {
 
-std::uint64_t stateHash(const World& w) {
+std::uint64_t stateHash(const World& w, const ContactList& contacts) {
   Hash64 h;
   h.word(w.step);
   h.real(w.time);
@@ -19,8 +19,8 @@ std::uint64_t stateHash(const World& w) {
       h.real(p.th[k][i]);
     }
   }
-  h.word(w.contacts.size());
-  for (const Contact& c : w.contacts) {
+  h.word(contacts.size());
+  for (const Contact& c : contacts) {
     h.word(c.key);
     h.real(c.xi_x);
     h.real(c.xi_y);

@@ -7,6 +7,6 @@
 
 namespace rods {
 
-std::uint64_t stateHash(const World& w);
+std::uint64_t stateHash(const World& w, const ContactList& contacts);
 
 }  // namespace rods

@@ -1,7 +1,8 @@
 #pragma once
-// Everything that defines the state of a simulation: shapes, particles, model parameters, the
-// contact list with its history, and the clock. Steppers advance a World; hashes and checkpoints
-// read it.
+// The state of a simulation but its contacts: shapes, particles, model parameters and the clock.
+// The contacts (with the spring history) belong to the stepper that advances the World, which
+// hands out a key-ordered view of them (contact.hpp: ContactList); hashes, checkpoints and run
+// files take the World and that view.
 #include <cstdint>
 #include <vector>
 
@@ -19,7 +20,6 @@ struct World {
   double gear_c0 = 3.0 / 16.0;  // 3/20 is the textbook value for position-only forces
   std::vector<Shape> shapes;
   ParticleStore particles;  // particle i has id i: particles are only ever appended
-  std::vector<Contact> contacts;          // sorted by key; carries the tangential springs
   std::uint64_t step = 0;
   double time = 0.0;
 
@@ -34,6 +34,12 @@ struct World {
   double kineticEnergy() const;
   // Area of a mobile particle, from its mass (no shape integration per call).
   double area(int i) const { return particles.mass[i] / params.density; }
+};
+
+// A World with its contacts: what a stepper starts from and what a bed file stores.
+struct WorldState {
+  World world;
+  ContactList contacts;
 };
 
 // The core of particle i as a segment: a 2-vertex shape's (a rod's, a wall's) two end points,

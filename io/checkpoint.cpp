@@ -81,14 +81,14 @@ std::uint64_t stepOfName(const std::filesystem::path& p) {
 }  // namespace
 
 namespace {
-void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgress& progress,
-                         const std::string& scene_toml, const CheckpointHooks& hooks);
+void writeCheckpointFile(const std::string& tmp, const World& w, const ContactList& contacts,
+                         const RunProgress& progress, const std::string& scene_toml, const CheckpointHooks& hooks);
 }  // namespace
 
 // The structure a complete checkpoint of w has: its attributes and every dataset's length.
-void verifyWritten(const std::string& path, const World& w) {
+void verifyWritten(const std::string& path, const World& w, const ContactList& contacts) {
   const h5::File f(path, h5::File::ReadOnly);
-  const auto n = static_cast<std::size_t>(w.particles.size()), m = w.contacts.size();
+  const auto n = static_cast<std::size_t>(w.particles.size()), m = contacts.size();
   const auto expect = [&](const char* name, std::size_t length) {
     if (f.length(name) != length)
       throw CheckpointError("checkpoint '" + path + "': " + name + " holds " + std::to_string(f.length(name)) +
@@ -105,20 +105,20 @@ void verifyWritten(const std::string& path, const World& w) {
   expect(cs::kContactValues, kValuesPerContact * m);
 }
 
-std::uint64_t checkpointBytes(const World& w) {
+std::uint64_t checkpointBytes(const World& w, const ContactList& contacts) {
   const std::uint64_t per_particle = 4 + 4 + 3 * 8 + 3 * kGearOrder * 8 + 2 + 4;
   const std::uint64_t per_contact = 8 + 4 + 4 + kValuesPerContact * 8;
-  return 65536 + per_particle * std::uint64_t(w.particles.size()) + per_contact * w.contacts.size();
+  return 65536 + per_particle * std::uint64_t(w.particles.size()) + per_contact * contacts.size();
 }
 
-void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
+void writeCheckpoint(const std::string& path, const World& w, const ContactList& contacts, const RunProgress& progress,
                      const std::string& scene_toml, const CheckpointHooks& hooks) {
   const std::string tmp = path + ".tmp";
   try {
-    writeCheckpointFile(tmp, w, progress, scene_toml, hooks);
+    writeCheckpointFile(tmp, w, contacts, progress, scene_toml, hooks);
     // Reopen it: only a complete file (every dataset whole, the checksum stored) replaces anything.
     // (Decoding it all again would read the page cache, not the disk, at 2.5 times the write's cost.)
-    verifyWritten(tmp, w);
+    verifyWritten(tmp, w, contacts);
     replaceWith(tmp, path);
   } catch (const std::exception& e) {
     std::error_code ec;
@@ -130,8 +130,8 @@ void writeCheckpoint(const std::string& path, const World& w, const RunProgress&
 
 namespace {
 
-void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgress& progress,
-                         const std::string& scene_toml, const CheckpointHooks& hooks) {
+void writeCheckpointFile(const std::string& tmp, const World& w, const ContactList& contacts,
+                         const RunProgress& progress, const std::string& scene_toml, const CheckpointHooks& hooks) {
   const ParticleStore& p = w.particles;
   Hash64 hash;
   {
@@ -157,12 +157,12 @@ void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgre
     out.put(cs::kParticleTheta, joinColumns(p.th), p.th[0].size());
     out.put(cs::kParticleContactCount, p.contact_count);
     out.put(cs::kParticleIndexOfId, identityIndexOfId(p));
-    const std::size_t m = w.contacts.size();
+    const std::size_t m = contacts.size();
     std::vector<std::uint64_t> key(m);
     std::vector<std::int32_t> a(m), b(m);
     std::vector<double> values(kValuesPerContact * m);
     for (std::size_t k = 0; k < m; ++k) {
-      const Contact& ct = w.contacts[k];
+      const Contact& ct = contacts[k];
       key[k] = ct.key;
       a[k] = ct.a;
       b[k] = ct.b;
@@ -183,7 +183,7 @@ void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgre
     f.setAttribute(cs::kRoot, cs::kParticles, static_cast<std::int64_t>(p.size()));
     f.setAttribute(cs::kRoot, cs::kContacts, static_cast<std::int64_t>(m));
     f.setAttribute(cs::kRoot, cs::kSceneToml, scene_toml);
-    f.setAttribute(cs::kRoot, cs::kStateHash, hex64(stateHash(w)));
+    f.setAttribute(cs::kRoot, cs::kStateHash, hex64(stateHash(w, contacts)));
     hash.bytes(scene_toml.data(), scene_toml.size());
     f.setAttribute(cs::kRoot, cs::kChecksum, hex64(hash.finish()));
     if (hooks.before_close) hooks.before_close();
@@ -249,10 +249,10 @@ Checkpoint readCheckpoint(const std::string& path) {
     const auto a = in.get<std::int32_t>(cs::kContactA, m);
     const auto b = in.get<std::int32_t>(cs::kContactB, m);
     const auto values = in.get<double>(cs::kContactValues, kValuesPerContact * m);
-    w.contacts.resize(m);
+    c.contacts.resize(m);
     for (std::size_t k = 0; k < m; ++k) {
       const double* v = values.data() + kValuesPerContact * k;
-      w.contacts[k] = Contact{key[k], a[k], b[k], v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
+      c.contacts[k] = Contact{key[k], a[k], b[k], v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
     }
     const std::vector<double> forces(n, 0.0);
     p.fx = p.fy = p.tau = forces;
@@ -271,18 +271,18 @@ Checkpoint readCheckpoint(const std::string& path) {
 CheckpointFolder::CheckpointFolder(const std::string& run_dir, CheckpointHooks hooks)
     : dir_(run_dir + "/checkpoints"), hooks_(std::move(hooks)) {}
 
-std::string CheckpointFolder::write(const World& w, const RunProgress& progress,
+std::string CheckpointFolder::write(const World& w, const ContactList& contacts, const RunProgress& progress,
                                     const std::string& scene_toml, int keep) {
   std::filesystem::create_directories(dir_);
   char name[48];
   std::snprintf(name, sizeof name, "/step_%012llu.h5", static_cast<unsigned long long>(w.step));
   const std::string path = dir_ + name;
   try {
-    requireRoom(dir_, checkpointBytes(w), "checkpoint '" + path + "'");
+    requireRoom(dir_, checkpointBytes(w, contacts), "checkpoint '" + path + "'");
   } catch (const NoSpace& e) {
     throw CheckpointError(std::string(e.what()) + "; the earlier checkpoints are kept");
   }
-  writeCheckpoint(path, w, progress, scene_toml, hooks_);
+  writeCheckpoint(path, w, contacts, progress, scene_toml, hooks_);
   std::error_code ec;
   const std::vector<std::string> all = newestFirst();
   // Never the one just written: a guard's last-good-state checkpoint may be older than others.

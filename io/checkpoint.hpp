@@ -21,7 +21,8 @@ inline constexpr std::int64_t kCheckpointFormat = 3;
 
 struct Checkpoint {
   std::string scene_toml;
-  World world;       // with world.contacts current (GraphStepper::syncWorld)
+  World world;
+  ContactList contacts;  // the state's, key-ordered, with their springs
   RunProgress progress;
 };
 
@@ -37,13 +38,13 @@ struct CheckpointHooks {
   std::function<void()> before_close;
 };
 
-// `w.contacts` must be current (GraphStepper::syncWorld). Writes PATH.tmp (every write and the
-// close checked), reopens it to check that every dataset is whole, fsyncs and renames it into
-// place; throws CheckpointError (with nothing replaced) when any step fails.
-void writeCheckpoint(const std::string& path, const World& w, const RunProgress& progress,
+// The state is w and its contacts (the stepper's). Writes PATH.tmp (every write and the close
+// checked), reopens it to check that every dataset is whole, fsyncs and renames it into place;
+// throws CheckpointError (with nothing replaced) when any step fails.
+void writeCheckpoint(const std::string& path, const World& w, const ContactList& contacts, const RunProgress& progress,
                      const std::string& scene_toml, const CheckpointHooks& hooks = {});
-// About how many bytes the checkpoint of w takes.
-std::uint64_t checkpointBytes(const World& w);
+// About how many bytes the checkpoint of the state takes.
+std::uint64_t checkpointBytes(const World& w, const ContactList& contacts);
 // Reads and verifies format, version and checksum; throws CheckpointError.
 Checkpoint readCheckpoint(const std::string& path);
 
@@ -53,7 +54,8 @@ class CheckpointFolder {
   explicit CheckpointFolder(const std::string& run_dir, CheckpointHooks hooks = {});
   // Checks the room (CheckpointError naming it), writes the checkpoint of w.step, deletes the oldest beyond `keep` (never the new one) and
   // stale temporary files (left by a killed write); returns the path.
-  std::string write(const World& w, const RunProgress& progress, const std::string& scene_toml, int keep);
+  std::string write(const World& w, const ContactList& contacts, const RunProgress& progress,
+                    const std::string& scene_toml, int keep);
   // Checkpoint files, newest (highest step) first.
   std::vector<std::string> newestFirst() const;
   const std::string& dir() const { return dir_; }

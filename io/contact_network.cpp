@@ -22,14 +22,14 @@ Vec2 lineEnd(const World& w, int i, const Vec2& contact_point) {
 
 }  // namespace
 
-ContactNetwork contactNetwork(const World& w) {
+ContactNetwork contactNetwork(const World& w, const ContactList& contacts) {
   ContactNetwork net;
-  const std::size_t m = w.contacts.size();
+  const std::size_t m = contacts.size();
   net.points.reserve(6 * m);
   net.normal_force.reserve(m);
   net.tangential_force.reserve(m);
   net.cohesive.reserve(m);
-  for (const Contact& c : w.contacts) {
+  for (const Contact& c : contacts) {
     const Vec2 point(c.px, c.py), n(c.nx, c.ny), f(c.fx, c.fy);
     for (const Vec2& q : {lineEnd(w, c.a, point), point, lineEnd(w, c.b, point)}) {
       net.points.push_back(q.x());

@@ -17,7 +17,7 @@ struct ContactNetwork {
   std::vector<std::uint8_t> cohesive;    // m: 1 where the normal force pulls (F . n < 0)
 };
 
-// One row per entry of w.contacts, in the same order (the rows of /final/contacts).
-ContactNetwork contactNetwork(const World& w);
+// One row per entry of `contacts` (the state's), in the same order (the rows of /final/contacts).
+ContactNetwork contactNetwork(const World& w, const ContactList& contacts);
 
 }  // namespace rods

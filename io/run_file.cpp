@@ -330,8 +330,8 @@ Settlement readSettlement(const h5::File& f) {
   return st;
 }
 
-void RunFile::writeFinal(const World& w, const std::string& stop_reason, double wall_seconds,
-                         const Settlement& settlement) {
+void RunFile::writeFinal(const World& w, const ContactList& contact_list, const std::string& stop_reason,
+                         double wall_seconds, const Settlement& settlement) {
   final_ = writeParticles(w, rs::kFinal);
   file_.setAttribute(rs::kFinal, rs::kStopReason, stop_reason);
   file_.setAttribute(rs::kFinal, rs::kSettled, std::int64_t{settlement.settled});
@@ -339,13 +339,13 @@ void RunFile::writeFinal(const World& w, const std::string& stop_reason, double 
   file_.setAttribute(rs::kFinal, rs::kKeDecades, settlement.ke_decades);
   file_.setAttribute(rs::kFinal, rs::kKeOrders, settlement.ke_orders);
   file_.setAttribute(rs::kFinal, rs::kWallSeconds, wall_seconds);
-  file_.setAttribute(rs::kFinal, rs::kStateHash, hex64(stateHash(w)));
-  const std::size_t n = w.contacts.size();
+  file_.setAttribute(rs::kFinal, rs::kStateHash, hex64(stateHash(w, contact_list)));
+  const std::size_t n = contact_list.size();
   std::vector<std::uint64_t> key(n);
   std::vector<std::uint32_t> a(n), b(n);
   std::vector<double> normal(2 * n), point(2 * n), overlap(n), force(2 * n);
   for (std::size_t k = 0; k < n; ++k) {
-    const Contact& c = w.contacts[k];
+    const Contact& c = contact_list[k];
     key[k] = c.key;
     a[k] = FeatureKey::idA(c.key);
     b[k] = FeatureKey::idB(c.key);
@@ -364,7 +364,7 @@ void RunFile::writeFinal(const World& w, const std::string& stop_reason, double 
   file_.writeReal(contacts(rs::kContactOverlap), overlap);
   file_.writeReal(contacts(rs::kContactForce), force, 2);
   // The network as lines for viewers (run.xmf's "contacts" grid).
-  const ContactNetwork net = contactNetwork(w);
+  const ContactNetwork net = contactNetwork(w, contact_list);
   std::vector<std::uint32_t> line_nodes(3 * n);
   for (std::size_t k = 0; k < line_nodes.size(); ++k) line_nodes[k] = static_cast<std::uint32_t>(k);
   file_.writeReal(contacts(rs::kNetworkPoints), net.points, 2);

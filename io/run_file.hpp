@@ -78,8 +78,9 @@ class RunFile {
   void writeSnapshot(const World& w);
   // Rows are buffered and written with the next snapshot, flush or final state.
   void appendSeries(const SeriesRow& row);
-  // The final state with its contacts (world.contacts must be current) and the stop reason.
-  void writeFinal(const World& w, const std::string& stop_reason, double wall_seconds, const Settlement& settlement);
+  // The final state (the World and its contacts) and the stop reason.
+  void writeFinal(const World& w, const ContactList& contacts, const std::string& stop_reason, double wall_seconds,
+                  const Settlement& settlement);
   // The feed rate asked for and the one achieved (rods per simulated second): attributes
   // feed_rate_requested and feed_rate_achieved of /final.
   void setFeedRate(double requested, double achieved);

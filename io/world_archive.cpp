@@ -17,20 +17,20 @@ void requireIdsAreIndices(const ParticleStore& p, const std::vector<std::int32_t
                                "); rods keeps every particle's id equal to its index");
 }
 
-void saveWorldBinary(const World& w, const std::string& path) {
+void saveWorldBinary(const WorldState& s, const std::string& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error("cannot write " + path);
   cereal::BinaryOutputArchive ar(out);
-  ar(w);
+  ar(s);
 }
 
-World loadWorldBinary(const std::string& path) {
+WorldState loadWorldBinary(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read " + path);
-  World w;
+  WorldState s;
   cereal::BinaryInputArchive ar(in);
-  ar(w);
-  return w;
+  ar(s);
+  return s;
 }
 
 }  // namespace rods

@@ -1,6 +1,6 @@
 #pragma once
-// cereal serialization of the whole World (the object graph of a checkpoint), and a compact
-// binary file form used for cached benchmark beds.
+// cereal serialization of a World with its contacts, and a compact binary file form used for
+// cached benchmark beds.
 #include <cereal/archives/binary.hpp>
 #include <cereal/types/array.hpp>
 #include <cereal/types/common.hpp>
@@ -53,17 +53,20 @@ inline std::vector<std::int32_t> identityIndexOfId(const ParticleStore& p) {
 // Throws std::runtime_error unless every id and the map are the identity.
 void requireIdsAreIndices(const ParticleStore& p, const std::vector<std::int32_t>& index_of_id);
 
+// The contacts sit between the particles and the clock: the order of the files written when they
+// were a member of World.
 template <class Archive>
-void serialize(Archive& ar, World& w) {
+void serialize(Archive& ar, WorldState& s) {
+  World& w = s.world;
   std::vector<std::int32_t> index_of_id;
   if constexpr (Archive::is_saving::value) index_of_id = identityIndexOfId(w.particles);
-  ar(w.params, w.integrator, w.gear_c0, w.shapes, w.particles, index_of_id, w.contacts, w.step,
+  ar(w.params, w.integrator, w.gear_c0, w.shapes, w.particles, index_of_id, s.contacts, w.step,
      w.time);
   if constexpr (Archive::is_loading::value) requireIdsAreIndices(w.particles, index_of_id);
 }
 
-// Whole-world binary files (no checksum: for caches; checkpoints add their own envelope).
-void saveWorldBinary(const World& w, const std::string& path);
-World loadWorldBinary(const std::string& path);
+// Whole-state binary files (no checksum: for caches; checkpoints add their own envelope).
+void saveWorldBinary(const WorldState& s, const std::string& path);
+WorldState loadWorldBinary(const std::string& path);
 
 }  // namespace rods

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "step_kernels.hpp"
 
@@ -74,6 +75,10 @@ struct Band {
 
 struct GraphStepper::Impl {
   World& w;
+  // The state's contacts in key order, merged from the bands on demand (contacts()): current
+  // while `merged_current`, which a step ends. A rebuild takes its springs from here.
+  ContactList merged;
+  bool merged_current = true;
   GraphOptions opt;
   SceneFeatures features;
   BandLayout layout;
@@ -127,7 +132,7 @@ struct GraphStepper::Impl {
     return Aabb{b.x0 - g, b.y0 - g, b.x1 + g, b.y1 + g};
   }
   void importSprings();
-  void exportContacts();
+  void mergeContacts();
   template <class Integrator, class Tangential, bool kCohesion>
   void buildGraph(const Integrator& integrator);
   void buildGraphForScene();
@@ -319,7 +324,7 @@ void GraphStepper::Impl::importSprings() {
   if (!features.friction) return;
   // Bucket the world's springs by their mobile particle ("spring owner"), keeping key order.
   auto owner = [&](const Contact& c) { return c.a >= p.first_mobile ? c.a : c.b; };
-  for (const Contact& c : w.contacts) ++spring_count[owner(c)];
+  for (const Contact& c : merged) ++spring_count[owner(c)];
   int sum = 0;
   for (int i = 0; i < n; ++i) {
     spring_begin[i] = sum;
@@ -327,17 +332,18 @@ void GraphStepper::Impl::importSprings() {
   }
   imported_springs.resize(sum);
   std::vector<int> fill(spring_begin);
-  for (const Contact& c : w.contacts) imported_springs[fill[owner(c)]++] = {c.key, c.xi_x, c.xi_y};
+  for (const Contact& c : merged) imported_springs[fill[owner(c)]++] = {c.key, c.xi_x, c.xi_y};
 }
 
-void GraphStepper::Impl::exportContacts() {
+void GraphStepper::Impl::mergeContacts() {
+  if (merged_current) return;
   std::size_t total = 0;
   for (const Band& b : bands) total += b.contacts.size();
-  w.contacts.clear();
-  w.contacts.reserve(total);
-  for (const Band& b : bands) w.contacts.insert(w.contacts.end(), b.contacts.begin(), b.contacts.end());
-  std::sort(w.contacts.begin(), w.contacts.end(),
-            [](const Contact& x, const Contact& y) { return x.key < y.key; });
+  merged.clear();
+  merged.reserve(total);
+  for (const Band& b : bands) merged.insert(merged.end(), b.contacts.begin(), b.contacts.end());
+  std::sort(merged.begin(), merged.end(), [](const Contact& x, const Contact& y) { return x.key < y.key; });
+  merged_current = true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -692,11 +698,12 @@ void GraphStepper::Impl::buildGraphForScene() {
 
 // ---------------------------------------------------------------------------------------------
 
-GraphStepper::GraphStepper(World& world, GraphOptions options) {
+GraphStepper::GraphStepper(World& world, GraphOptions options, ContactList history) {
   if (!(world.params.dt > 0.0)) throw std::invalid_argument("dt must be > 0");
   if (options.threads < 0) throw std::invalid_argument("threads must be >= 0 (0: all cores)");
   threads_ = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   impl_ = std::make_unique<Impl>(world, options, threads_);
+  impl_->merged = std::move(history);
   impl_->features = SceneFeatures::of(world);
   impl_->rebuild(threads_);
 }
@@ -705,11 +712,14 @@ GraphStepper::~GraphStepper() = default;
 
 void GraphStepper::particlesChanged() {
   if (impl_->appendParticles()) return;
-  impl_->exportContacts();
+  impl_->mergeContacts();
   impl_->rebuild(threads_);
 }
 
-void GraphStepper::syncWorld() { impl_->exportContacts(); }
+const ContactList& GraphStepper::contacts() const {
+  impl_->mergeContacts();
+  return impl_->merged;
+}
 
 namespace {
 template <class T>
@@ -724,7 +734,7 @@ std::size_t GraphStepper::memoryBytes() const {
   std::size_t total = bytes(p.id) + bytes(p.shape) + bytes(p.inv_mass) + bytes(p.inv_inertia) +
                       bytes(p.mass) + bytes(p.fx) + bytes(p.fy) + bytes(p.tau);
   for (int k = 0; k < kGearOrder; ++k) total += bytes(p.x[k]) + bytes(p.y[k]) + bytes(p.th[k]);
-  total += bytes(m.w.contacts);
+  total += bytes(m.merged);
   total += bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy) + bytes(m.geometry.boxes);
   total += bytes(m.band_of) + bytes(m.slot_of) + bytes(m.spring_band) + bytes(m.spring_begin) +
            bytes(m.spring_count) + bytes(m.imported_springs) + bytes(m.next_band) + bytes(m.grown) +
@@ -748,6 +758,7 @@ void GraphStepper::step() {
   Impl& m = *impl_;
   World& w = m.w;
   if (m.laid_out_for != w.particles.size()) particlesChanged();
+  m.merged_current = false;  // the bands now hold the contacts (also when the step throws)
   m.arena.execute([&] {
 #ifdef RODS_TSAN
     __tsan_release(&m.start_token);

@@ -49,7 +49,8 @@ struct InSituAnalysis {
 
 class GraphStepper {
  public:
-  GraphStepper(World& world, GraphOptions options = {});
+  // `history`: the state's contacts (a checkpoint's), whose springs the first step carries on.
+  GraphStepper(World& world, GraphOptions options = {}, ContactList history = {});
   ~GraphStepper();
   GraphStepper(const GraphStepper&) = delete;
   GraphStepper& operator=(const GraphStepper&) = delete;
@@ -58,9 +59,9 @@ class GraphStepper {
   void run(std::uint64_t steps) {
     for (std::uint64_t s = 0; s < steps; ++s) step();
   }
-  // Writes the contacts (key-sorted, with springs) back into world.contacts, as the serial
-  // stepper keeps them; call before hashing or saving the world.
-  void syncWorld();
+  // The state's contacts after the last step, sorted by key, as the serial stepper keeps them:
+  // merged from the bands at the first call after a step (the bands own them while stepping).
+  const ContactList& contacts() const;
   // Call after adding particles to the world between steps.
   void particlesChanged();
 

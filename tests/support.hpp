@@ -42,10 +42,10 @@ inline double hertzContactTime(double m_eff, double v, double k_n) {
   return 2.94328 * hertzDeltaMax(m_eff, v, k_n) / v;
 }
 
-// Largest overlap among the world's current contacts (0 if none).
-inline double maxOverlap(const World& w) {
+// Largest overlap among the contacts (0 if none).
+inline double maxOverlap(const ContactList& contacts) {
   double m = 0;
-  for (const Contact& c : w.contacts) m = std::max(m, c.delta);
+  for (const Contact& c : contacts) m = std::max(m, c.delta);
   return m;
 }
 

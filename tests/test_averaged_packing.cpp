@@ -5,6 +5,8 @@
 
 #include "analyze_run.hpp"
 #include "averaged_packing.hpp"
+#include "serial_stepper.hpp"
+#include "state_hash.hpp"
 #include "support.hpp"
 
 using namespace rods;
@@ -16,7 +18,7 @@ namespace {
 
 // A d = 5 rod flat on the floor (top face y = 0), dropped from `lift` above its resting height
 // with no dashpots: it bounces on its two Hertz contacts for ever.
-World bouncingRod(double lift) {
+WorldState bouncingRod(double lift) {
   ModelParams p = bareParams();
   p.gravity = Vec2(0, -10.0);
   World w;
@@ -27,17 +29,17 @@ World bouncingRod(double lift) {
   w.addParticle(w.addShape(makeRod(5)), Vec2(0, 0.5 - delta_eq + lift), 0.0);
   SerialStepper s(w);
   s.run(1000);  // fill the contact list (and start the oscillation)
-  return w;
+  return {w, s.contacts()};
 }
 
 }  // namespace
 
 TEST_CASE("the average of an undamped bouncing rod's contact forces is its weight, shared",
           "[averaging]") {
-  World w = bouncingRod(2e-4);  // ~ delta_eq: the contacts open and close every period
+  auto [w, contacts] = bouncingRod(2e-4);  // ~ delta_eq: the contacts open and close every period
   const double m = w.particles.mass[w.particles.first_mobile], mg = m * 10.0;
   AveragingReport report;
-  const analysis::Packing p = averagedPacking(w, 0.2, 1, report);
+  const analysis::Packing p = averagedPacking(w, contacts, 0.2, 1, report);
   REQUIRE(p.rodCount() == 1);
   REQUIRE(p.contactCount() == 2);
   INFO("instantaneous residual " << report.residual_start_median << " mg, averaged " << report.residual_median);
@@ -63,19 +65,27 @@ TEST_CASE("averaging a rod at rest changes nothing", "[averaging]") {
   w.addParticle(w.addShape(makeRod(5)), Vec2(0, 0.5), 0.0);
   SerialStepper s(w);
   s.run(static_cast<std::uint64_t>(0.3 / params.dt));
+  ContactList contacts = s.contacts();
   const double y_rest = w.particles.y[0][w.particles.first_mobile];
+  World plain = w;
+  SerialStepper continued(plain, {}, contacts);
   AveragingReport report;
-  const analysis::Packing p = averagedPacking(w, 0.01, 1, report);
+  const analysis::Packing p = averagedPacking(w, contacts, 0.01, 1, report);
+  // The state comes back advanced (with its two resting contacts and their springs) exactly as
+  // the serial stepper continues it.
+  continued.run(report.steps);
+  REQUIRE(contacts.size() == 2);
+  CHECK(stateHash(w, contacts) == stateHash(plain, continued.contacts()));
   CHECK(report.residual_start_median < 1e-6);
   CHECK(report.residual_median < 1e-6);
   CHECK_THAT(p.y[0], WithinAbs(y_rest, 1e-9));
 }
 
 TEST_CASE("automatic averaging doubles the window until the network balances", "[averaging]") {
-  World w = bouncingRod(2e-4);
+  auto [w, contacts] = bouncingRod(2e-4);
   AveragingReport report;
   // 0.01 s is a few bounce periods: not balanced to 1e-3 m g; the doubled windows are.
-  const analysis::Packing p = balancedAveragedPacking(w, 0.01, 1.0, 1e-3, 1, report);
+  const analysis::Packing p = balancedAveragedPacking(w, contacts, 0.01, 1.0, 1e-3, 1, report);
   INFO("windows " << report.windows << ", last " << report.seconds << " s, residual " << report.residual_median);
   CHECK(report.windows > 1);
   CHECK(report.residual_median <= 1e-3);
@@ -84,9 +94,9 @@ TEST_CASE("automatic averaging doubles the window until the network balances", "
   CHECK(report.residual_start_median > 0.1);  // of the state it started from, not of a later window
   // A window cap stops the doubling even when the tolerance is not met.
   // Each window reports as it ends (progress for long averages).
-  World v = bouncingRod(2e-4);
+  auto [v, v_contacts] = bouncingRod(2e-4);
   std::vector<double> reported;
-  balancedAveragedPacking(v, 0.01, 0.04, 0.0, 1, report,
+  balancedAveragedPacking(v, v_contacts, 0.01, 0.04, 0.0, 1, report,
                           [&](int k, const AveragingReport& r) {
                             CHECK(k == static_cast<int>(reported.size()) + 1);
                             reported.push_back(r.seconds);
@@ -112,8 +122,8 @@ TEST_CASE("the --average value is auto or seconds", "[averaging]") {
 }
 
 TEST_CASE("an averaging window shorter than two steps is refused", "[averaging]") {
-  World w = bouncingRod(0.0);
+  auto [w, contacts] = bouncingRod(0.0);
   AveragingReport report;
-  CHECK_THROWS_WITH(averagedPacking(w, 1e-7, 1, report), Catch::Contains("shorter than two time steps"));
-  CHECK_THROWS_WITH(averagedPacking(w, 0.0, 1, report), Catch::Contains("positive"));
+  CHECK_THROWS_WITH(averagedPacking(w, contacts, 1e-7, 1, report), Catch::Contains("shorter than two time steps"));
+  CHECK_THROWS_WITH(averagedPacking(w, contacts, 0.0, 1, report), Catch::Contains("positive"));
 }

@@ -130,10 +130,10 @@ TEST_CASE("a checkpoint restores the world bit-exactly and continues identically
     if (!feeder.done() && feeder.feed(w, w.time) > 0) stepper.particlesChanged();
     stepper.step();
   }
-  stepper.syncWorld();
-  REQUIRE(w.contacts.size() > 10);
+  const ContactList contacts = stepper.contacts();
+  REQUIRE(contacts.size() > 10);
   bool has_spring = false;
-  for (const Contact& c : w.contacts) has_spring |= c.xi_x != 0 || c.xi_y != 0;
+  for (const Contact& c : contacts) has_spring |= c.xi_x != 0 || c.xi_y != 0;
   REQUIRE(has_spring);
 
   RunProgress pr;
@@ -151,13 +151,13 @@ TEST_CASE("a checkpoint restores the world bit-exactly and continues identically
   const std::string dir = freshDir("roundtrip");
   fs::create_directories(dir);
   const std::string path = dir + "/step.h5";
-  writeCheckpoint(path, w, pr, scene.toToml());
+  writeCheckpoint(path, w, contacts, pr, scene.toToml());
   CHECK_FALSE(fs::exists(path + ".tmp"));
 
   Checkpoint c = readCheckpoint(path);
   World& r = c.world;
-  CHECK(stateHash(r) == stateHash(w));
-  CHECK(h5::File(path, h5::File::ReadOnly).attributeText("/", "state_hash") == hex64(stateHash(w)));
+  CHECK(stateHash(r, c.contacts) == stateHash(w, contacts));
+  CHECK(h5::File(path, h5::File::ReadOnly).attributeText("/", "state_hash") == hex64(stateHash(w, contacts)));
   CHECK(r.step == w.step);
   CHECK(r.time == w.time);
   CHECK(r.integrator == w.integrator);
@@ -177,9 +177,9 @@ TEST_CASE("a checkpoint restores the world bit-exactly and continues identically
   CHECK(r.particles.th == w.particles.th);
   CHECK(r.particles.contact_count == w.particles.contact_count);
   CHECK(r.particles.first_mobile == w.particles.first_mobile);
-  REQUIRE(r.contacts.size() == w.contacts.size());
-  for (std::size_t k = 0; k < w.contacts.size(); ++k) {
-    const Contact &x = r.contacts[k], &y = w.contacts[k];
+  REQUIRE(c.contacts.size() == contacts.size());
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const Contact &x = c.contacts[k], &y = contacts[k];
     CHECK((x.key == y.key && x.a == y.a && x.b == y.b && x.xi_x == y.xi_x && x.xi_y == y.xi_y &&
            x.fx == y.fx && x.tau_b == y.tau_b && x.delta == y.delta));
   }
@@ -195,16 +195,14 @@ TEST_CASE("a checkpoint restores the world bit-exactly and continues identically
   // Continue both: the original with its stepper, the restored world with a new one (1 thread).
   Feeder restored(feeder.spec(), static_cast<std::uint32_t>(r.shapes.size() - 1));
   restored.restore(c.progress.feeder_inserted, c.progress.feeder_random);
-  GraphStepper again(r, GraphOptions{1});
+  GraphStepper again(r, GraphOptions{1}, c.contacts);
   for (int s = 0; s < 10000; ++s) {
     if (!feeder.done() && feeder.feed(w, w.time) > 0) stepper.particlesChanged();
     stepper.step();
     if (!restored.done() && restored.feed(r, r.time) > 0) again.particlesChanged();
     again.step();
   }
-  stepper.syncWorld();
-  again.syncWorld();
-  CHECK(stateHash(r) == stateHash(w));
+  CHECK(stateHash(r, again.contacts()) == stateHash(w, stepper.contacts()));
 }
 
 TEST_CASE("resume in a new session equals the uninterrupted run, for 1 and 2 threads", "[checkpoint]") {
@@ -232,10 +230,17 @@ TEST_CASE("a world file keeps ids equal to indices and refuses one that does not
   for (int k = 0; k < 4; ++k) REQUIRE(w.addParticle(rod, Vec2(3.0 + 4 * k, 2.0), 0.0) == static_cast<std::uint32_t>(3 + k));
   const std::string dir = freshDir("ids");
   fs::create_directories(dir);
-  saveWorldBinary(w, dir + "/good.bin");
-  CHECK(loadWorldBinary(dir + "/good.bin").particles.id == w.particles.id);
-  w.particles.id[4] = 9;
-  saveWorldBinary(w, dir + "/bad.bin");
+  Contact c;
+  c.key = 42;
+  c.xi_x = 0.25;
+  WorldState s{w, {c}};
+  saveWorldBinary(s, dir + "/good.bin");
+  const WorldState back = loadWorldBinary(dir + "/good.bin");
+  CHECK(back.world.particles.id == w.particles.id);
+  REQUIRE(back.contacts.size() == 1);
+  CHECK((back.contacts[0].key == 42 && back.contacts[0].xi_x == 0.25));
+  s.world.particles.id[4] = 9;
+  saveWorldBinary(s, dir + "/bad.bin");
   CHECK_THROWS_WITH(loadWorldBinary(dir + "/bad.bin"), Catch::Contains("particle 4 has id 9"));
 }
 
@@ -334,7 +339,7 @@ TEST_CASE("a checkpoint folder keeps the newest files and clears killed writes",
   std::ofstream(folder.dir() + "/step_000000000099.h5.tmp") << "half-written";
   for (std::uint64_t s : {10, 20, 30, 40, 50}) {
     w.step = s;
-    folder.write(w, pr, "", 2);
+    folder.write(w, {}, pr, "", 2);
   }
   const auto kept = folder.newestFirst();
   REQUIRE(kept.size() == 2);
@@ -343,7 +348,7 @@ TEST_CASE("a checkpoint folder keeps the newest files and clears killed writes",
   CHECK_FALSE(fs::exists(folder.dir() + "/step_000000000099.h5.tmp"));
   // An older state written last (a guard's last good state) is kept even beyond `keep`.
   w.step = 5;
-  const std::string older = folder.write(w, pr, "", 2);
+  const std::string older = folder.write(w, {}, pr, "", 2);
   CHECK(fs::exists(older));
   CHECK(folder.newestFirst().size() == 3);
 }

@@ -40,8 +40,9 @@ Impact runImpact(double v, double gamma_n, bool onto_wall, double dt,
   const int i = static_cast<int>(stem);  // ids are indices
   for (int s = 0; s < 2000000; ++s) {
     stepper.step();
-    const bool in_contact = !w.contacts.empty() && w.contacts[0].delta > 0;
-    out.delta_max = std::max(out.delta_max, test::maxOverlap(w));
+    const ContactList& contacts = stepper.contacts();
+    const bool in_contact = !contacts.empty() && contacts[0].delta > 0;
+    out.delta_max = std::max(out.delta_max, test::maxOverlap(contacts));
     if (in_contact) {
       touched = true;
       ++touching_steps;

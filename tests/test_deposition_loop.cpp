@@ -24,12 +24,12 @@ struct Recorder final : DepositionObserver {
   int rows = 0, snapshots = 0, good = 0, checkpoints = 0, finishes = 0;
 
   void note(const std::string& name) { events.push_back(name + "@" + std::to_string(world->step)); }
-  void started(const World&, const RunProgress&, bool) override { note("started"); }
+  void started(const World&, const ContactList&, const RunProgress&, bool) override { note("started"); }
   void seriesRow(const SeriesRow&) override { ++rows, note("series"); }
   void snapshotDue(const World&) override { ++snapshots, note("snapshot"); }
-  void goodState(const World&, const RunProgress&, bool) override { ++good, note("good"); }
-  void checkpointDue(const World&, const RunProgress&) override { ++checkpoints, note("checkpoint"); }
-  void finished(const World&, const RunProgress&, const LoopOutcome& end) override {
+  void goodState(const World&, const ContactList&, const RunProgress&, bool) override { ++good, note("good"); }
+  void checkpointDue(const World&, const ContactList&, const RunProgress&) override { ++checkpoints, note("checkpoint"); }
+  void finished(const World&, const ContactList&, const RunProgress&, const LoopOutcome& end) override {
     ++finishes;
     outcome = end;
     note("finished");

@@ -93,14 +93,14 @@ TEST_CASE("a checkpoint that cannot be written replaces nothing and leaves no te
   const std::string target = dir + "/checkpoints/step_000000099999.h5";
   {
     const FileSizeLimit limit(4096);  // the checkpoint takes tens of kB
-    CHECK_THROWS_AS(writeCheckpoint(target, c.world, c.progress, c.scene_toml), CheckpointError);
+    CHECK_THROWS_AS(writeCheckpoint(target, c.world, c.contacts, c.progress, c.scene_toml), CheckpointError);
   }
   CHECK_FALSE(fs::exists(target));
   CHECK_FALSE(fs::exists(target + ".tmp"));
   CHECK(CheckpointFolder(dir).newestFirst() == before);
   CHECK_NOTHROW(readCheckpoint(before.front()));
   // Without the limit the same call succeeds: the failure above was the write, nothing else.
-  writeCheckpoint(target, c.world, c.progress, c.scene_toml);
+  writeCheckpoint(target, c.world, c.contacts, c.progress, c.scene_toml);
   CHECK(readCheckpoint(target).world.step == c.world.step);
 }
 

@@ -21,7 +21,7 @@ TEST_CASE("a tilted rod dropped on the floor comes to rest flat", "[dynamics]") 
   CHECK(std::abs(std::sin(th)) < 1e-4);
   CHECK_THAT(w.particles.y[0][1], WithinAbs(0.5, 1e-4));
   CHECK(w.kineticEnergy() < 1e-10 * w.meanMobileMass() * 10.0);
-  CHECK(w.contacts.size() == 2);
+  CHECK(s.contacts().size() == 2);
 }
 
 TEST_CASE("free two-rod collision conserves momentum and angular momentum", "[dynamics]") {
@@ -52,7 +52,7 @@ TEST_CASE("free two-rod collision conserves momentum and angular momentum", "[dy
   std::uint64_t contact_steps = 0;
   for (int k = 0; k < 400000; ++k) {
     s.step();
-    contact_steps += w.contacts.empty() ? 0 : 1;
+    contact_steps += s.contacts().empty() ? 0 : 1;
   }
   REQUIRE(contact_steps > 50);  // the rods did collide
   const double p_scale = p.mass[0] * 1.0;
@@ -70,7 +70,7 @@ TEST_CASE("the same scene and seed give the same state hash; another seed does n
     World w = makeDropScene(spec);
     SerialStepper s(w);
     s.run(20000);
-    return stateHash(w);
+    return stateHash(w, s.contacts());
   };
   const std::uint64_t a = run(7);
   CHECK(a == run(7));
@@ -81,15 +81,16 @@ TEST_CASE("the state hash sees every Gear value and the spring history", "[deter
   DropSceneSpec spec;
   spec.count = 5;
   World w = makeDropScene(spec);
-  const std::uint64_t h0 = stateHash(w);
+  const std::uint64_t h0 = stateHash(w, {});
   w.particles.th[5][4] = std::nextafter(w.particles.th[5][4], 1.0);
-  CHECK(stateHash(w) != h0);
+  CHECK(stateHash(w, {}) != h0);
   World w2 = makeDropScene(spec);
-  CHECK(stateHash(w2) == h0);
+  CHECK(stateHash(w2, {}) == h0);
   Contact c;
   c.key = 42;
-  w2.contacts.push_back(c);
-  const std::uint64_t h1 = stateHash(w2);
-  w2.contacts[0].xi_x = 1e-300;
-  CHECK(stateHash(w2) != h1);
+  ContactList contacts{c};
+  const std::uint64_t h1 = stateHash(w2, contacts);
+  CHECK(h1 != h0);
+  contacts[0].xi_x = 1e-300;
+  CHECK(stateHash(w2, contacts) != h1);
 }

@@ -26,18 +26,18 @@ EnergyTrace traceEnergy(World& w, double seconds) {
   SerialStepper s(w);
   s.step();  // fill the contact list
   EnergyTrace t;
-  t.start = energyBudget(w).total();
+  t.start = energyBudget(w, s.contacts()).total();
   const auto steps = static_cast<std::uint64_t>(seconds / w.params.dt);
   for (std::uint64_t k = 1; k <= steps; ++k) {
     s.step();
     if (k % 50 == 0) {
-      const EnergyBudget e = energyBudget(w);
+      const EnergyBudget e = energyBudget(w, s.contacts());
       t.max_rise = std::max(t.max_rise, e.total() - t.start);
       t.scale = std::max(t.scale, e.kinetic);
     }
-    t.max_contacts = std::max(t.max_contacts, w.contacts.size());
+    t.max_contacts = std::max(t.max_contacts, s.contacts().size());
   }
-  t.change = energyBudget(w).total() - t.start;
+  t.change = energyBudget(w, s.contacts()).total() - t.start;
   return t;
 }
 
@@ -98,11 +98,11 @@ double cohesiveBounceError(double dt, IntegratorKind integrator) {
   w.integrator = integrator;
   w.addWall(Vec2(-10.0, -0.5), Vec2(10.0, -0.5));
   w.addParticle(w.addShape(makeRod(2)), Vec2(0.0, 0.51), 0.0, Vec2(0.0, -1.0), 0.0);
-  const double e0 = energyBudget(w).total();
+  const double e0 = energyBudget(w, {}).total();
   SerialStepper s(w);
   s.run(static_cast<std::uint64_t>(0.05 / dt));
-  REQUIRE(w.contacts.empty());  // gone again
-  return (energyBudget(w).total() - e0) / e0;
+  REQUIRE(s.contacts().empty());  // gone again
+  return (energyBudget(w, s.contacts()).total() - e0) / e0;
 }
 
 // Switching the attraction on or off at a step boundary misplaces up to F_c dt of impulse, and
@@ -162,7 +162,7 @@ TEST_CASE("a cohesive hinge rocks at the linearised frequency and decays at gamm
     s.step();
     const double th = w.particles.th[0][a], t = k_step * dt;
     if (t > t0) {
-      if (w.contacts.size() != 2) ++lost_contacts;
+      if (s.contacts().size() != 2) ++lost_contacts;
       if (prev * th < 0) {
         if (crossings == 0) first_cross = t;
         last_cross = t;

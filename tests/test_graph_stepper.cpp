@@ -37,14 +37,13 @@ World kickedPile(int count, double bo, double mu, double speed = 2.0) {
 std::uint64_t serialHash(World w, int steps) {
   SerialStepper s(w);
   s.run(steps);
-  return stateHash(w);
+  return stateHash(w, s.contacts());
 }
 
 std::uint64_t graphHash(World w, int steps, GraphOptions o) {
   GraphStepper g(w, o);
   g.run(steps);
-  g.syncWorld();
-  return stateHash(w);
+  return stateHash(w, g.contacts());
 }
 
 // A cohesive box fed 40 rods of d = 3 at one rod every 50 steps; w gets the box and the rod shape.
@@ -120,9 +119,8 @@ TEST_CASE("candidate pairs kept across steps (the Verlet skin) change nothing, w
       World w = pile;
       GraphStepper g(w, o);
       g.run(steps);
-      g.syncWorld();
       INFO("skin " << skin << " w, threads " << threads << ", pair findings " << g.pairFindings());
-      CHECK(stateHash(w) == reference);
+      CHECK(stateHash(w, g.contacts()) == reference);
       if (skin == 0.0) CHECK(g.pairFindings() == std::uint64_t(steps));
       else CHECK(g.pairFindings() < std::uint64_t(steps));
       if (skin >= 0.5) CHECK(g.pairFindings() < std::uint64_t(steps) / 5);
@@ -135,6 +133,7 @@ TEST_CASE("the skin's pairs are found again when rods are fed in", "[graph][skin
   Feeder feeder = fedBox(w);
   World plain = w;
   Feeder plain_feeder = feeder;
+  // Returns the pair findings and the final state's hash.
   const auto run = [](World& world, Feeder& fd, double skin) {
     GraphOptions o;
     o.threads = 2;
@@ -145,13 +144,13 @@ TEST_CASE("the skin's pairs are found again when rods are fed in", "[graph][skin
       if (fd.feed(world, world.time) > 0) g.particlesChanged();
       g.step();
     }
-    g.syncWorld();
-    return g.pairFindings();
+    return std::make_pair(g.pairFindings(), stateHash(world, g.contacts()));
   };
-  const std::uint64_t with_skin = run(w, feeder, 1.0);
-  run(plain, plain_feeder, 0.0);
+  const auto [with_skin, hash_with_skin] = run(w, feeder, 1.0);
+  const auto [findings_plain, hash_plain] = run(plain, plain_feeder, 0.0);
   CHECK(w.particles.mobileCount() == 40);
-  CHECK(stateHash(w) == stateHash(plain));
+  CHECK(findings_plain == 4000);
+  CHECK(hash_with_skin == hash_plain);
   CHECK(with_skin < 4000);
 }
 
@@ -186,7 +185,7 @@ TEST_CASE("in-situ analysis reports kinetic energy, contacts and coordination", 
   o.threads = 2;
   GraphStepper g(w, o);
   g.run(200);
-  g.syncWorld();
+  const ContactList& contacts = g.contacts();
   const InSituAnalysis& an = g.lastAnalysis();
   CHECK(an.kinetic_energy == Approx(w.kineticEnergy()).epsilon(1e-12));
   CHECK(an.contacts == g.lastStats().contacts);
@@ -199,20 +198,20 @@ TEST_CASE("in-situ analysis reports kinetic energy, contacts and coordination", 
   }
   std::set<std::pair<std::uint32_t, std::uint32_t>> rods, walls;
   std::uint64_t in = 0;
-  for (const Contact& c : w.contacts) {
+  for (const Contact& c : contacts) {
     if (c.delta < -w.params.contactRange()) continue;
     ++in;
     const auto key = std::make_pair(p.id[c.a], p.id[c.b]);
     (p.isFixed(c.a) || p.isFixed(c.b) ? walls : rods).insert(key);
   }
-  INFO("Bo " << bo << ": " << in << " contacts in range, " << w.contacts.size() << " detected");
+  INFO("Bo " << bo << ": " << in << " contacts in range, " << contacts.size() << " detected");
   CHECK(an.kinetic_rotational == Approx(e_rot).epsilon(1e-12));
   CHECK(an.contacts == in);
   CHECK(an.rod_pairs == rods.size());
   CHECK(an.wall_pairs == walls.size());
   CHECK(rods.size() > 100);
   CHECK(an.coordination(p.mobileCount()) == Approx(double(2 * rods.size() + walls.size()) / p.mobileCount()));
-  if (bo > 0) CHECK(w.contacts.size() > in);  // pairs detected just beyond d_c are not counted
+  if (bo > 0) CHECK(contacts.size() > in);  // pairs detected just beyond d_c are not counted
 }
 
 TEST_CASE("tiling edge cases match the serial stepper", "[graph][edges]") {
@@ -313,9 +312,8 @@ TEST_CASE("particles added during the run (the feed) keep graph and serial ident
       if (g) g->step();
       else s->step();
     }
-    if (g) g->syncWorld();
     REQUIRE(w.particles.mobileCount() == 40);
-    return stateHash(w);
+    return stateHash(w, g ? g->contacts() : s->contacts());
   };
   CHECK(run(true) == run(false));
 }

@@ -18,9 +18,11 @@ World rodOnFloor(const ModelParams& p) {
   return w;
 }
 
-void settle(World& w, double seconds) {
+// Steps w `seconds` from rest; returns the contacts it ends with.
+ContactList settle(World& w, double seconds) {
   SerialStepper s(w);
   s.run(static_cast<std::uint64_t>(seconds / w.params.dt));
+  return s.contacts();
 }
 
 }  // namespace
@@ -28,12 +30,12 @@ void settle(World& w, double seconds) {
 TEST_CASE("a rod resting on the floor: static overlap (F/k_N)^{2/3} per contact", "[static]") {
   ModelParams p;  // paper defaults: gravity, damping, friction
   World w = rodOnFloor(p);
-  settle(w, 0.2);
-  REQUIRE(w.contacts.size() == 2);
+  const ContactList contacts = settle(w, 0.2);
+  REQUIRE(contacts.size() == 2);
   const double m = test::rodMass(w, 5);
   const double per_contact = m * 10.0 / 2;  // two feature contacts share the weight
   const double expected = std::pow(per_contact / p.k_n, 2.0 / 3.0);
-  for (const Contact& c : w.contacts) CHECK_THAT(c.delta, WithinRel(expected, 1e-3));
+  for (const Contact& c : contacts) CHECK_THAT(c.delta, WithinRel(expected, 1e-3));
   CHECK(w.kineticEnergy() < 1e-12 * m * 10.0);
 }
 
@@ -82,15 +84,14 @@ TEST_CASE("cohesion: a rod hangs from a ceiling for Bo > 1 and falls for Bo < 1"
   };
   SECTION("Bo = 1.5 hangs at the equilibrium overlap ((F_c - m g)/k_N)^{2/3}") {
     World w = hanging(1.5);
-    settle(w, 0.2);
-    REQUIRE(w.contacts.size() == 1);
+    const ContactList contacts = settle(w, 0.2);
+    REQUIRE(contacts.size() == 1);
     const double mg = w.meanMobileMass() * 10.0;
-    CHECK_THAT(w.contacts[0].delta, WithinRel(std::pow(0.5 * mg / 1e3, 2.0 / 3.0), 1e-3));
+    CHECK_THAT(contacts[0].delta, WithinRel(std::pow(0.5 * mg / 1e3, 2.0 / 3.0), 1e-3));
   }
   SECTION("Bo = 0.7 falls off") {
     World w = hanging(0.7);
-    settle(w, 0.1);
-    CHECK(w.contacts.empty());
+    CHECK(settle(w, 0.1).empty());
     CHECK(w.particles.y[0][1] < -2.5 - 0.01);
   }
 }
@@ -101,8 +102,8 @@ TEST_CASE("cohesive equilibrium overlap on the floor without gravity is (F_c/k_N
   p.gravity = Vec2(0, 0);
   p.cohesion_force = 2e-3;
   World w = rodOnFloor(p);
-  settle(w, 0.2);
-  REQUIRE(w.contacts.size() == 2);
-  for (const Contact& c : w.contacts)
+  const ContactList contacts = settle(w, 0.2);
+  REQUIRE(contacts.size() == 2);
+  for (const Contact& c : contacts)
     CHECK_THAT(c.delta, WithinRel(std::pow(p.cohesion_force / p.k_n, 2.0 / 3.0), 1e-3));
 }

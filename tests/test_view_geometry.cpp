@@ -124,9 +124,9 @@ TEST_CASE("contact network: centre, contact point, centre; a wall's end is on it
   pulling.nx = -1, pulling.ny = 0;
   pulling.px = 16, pulling.py = 5;
   pulling.fx = 0.5, pulling.fy = 0.1;
-  w.contacts = {on_floor, pulling};
+  ContactList contacts{on_floor, pulling};
 
-  const ContactNetwork net = contactNetwork(w);
+  const ContactNetwork net = contactNetwork(w, contacts);
   REQUIRE(net.points.size() == 12);
   CHECK(near(line(net, 0), {11, -0.5, 11, 4.5, 10, 5}));
   CHECK(near(line(net, 1), {10, 5, 16, 5, 20, 5}));
@@ -138,7 +138,7 @@ TEST_CASE("contact network: centre, contact point, centre; a wall's end is on it
   CHECK(net.cohesive[1] == 1);
 
   SECTION("a contact beyond a wall's end stops at the end of its core") {
-    w.contacts[0].px = -3;
-    CHECK(near(line(contactNetwork(w), 0), {-1, -0.5, -3, 4.5, 10, 5}));
+    contacts[0].px = -3;
+    CHECK(near(line(contactNetwork(w, contacts), 0), {-1, -0.5, -3, 4.5, 10, 5}));
   }
 }

@@ -501,7 +501,7 @@ Result run(const Method& m, double dt, const Spec& sp, std::uint64_t seed) {
   r.height = hs / p.mobileCount();
   // Coordination: distinct touching (delta >= 0) mobile pairs, 2 per pair, per rod.
   std::set<std::pair<int, int>> pairs;
-  for (const Contact& c : w.contacts)
+  for (const Contact& c : st.contacts())
     if (c.delta >= 0 && !p.isFixed(c.a) && !p.isFixed(c.b)) pairs.insert({std::min(c.a, c.b), std::max(c.a, c.b)});
   r.coordination = 2.0 * pairs.size() / p.mobileCount();
   r.ke = w.kineticEnergy() / p.mobileCount() / ke_scale;

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "feature_key.hpp"
@@ -88,7 +89,7 @@ double medianDisplacement(const analysis::Packing& p, const std::vector<Vec2>& s
 
 }  // namespace
 
-analysis::Packing averagedPacking(World& w, double seconds, const AveragingStepper& make_stepper,
+analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds, const AveragingStepper& make_stepper,
                                   const AveragingStopCheck& stop_check, AveragingReport& report) {
   if (!(seconds > 0.0)) throw std::invalid_argument("averaging window must be positive seconds");
   const double dt = w.params.dt;
@@ -106,10 +107,10 @@ analysis::Packing averagedPacking(World& w, double seconds, const AveragingStepp
     mass[r] = p.mass[m0 + r];
   }
   // The instantaneous network the run ended with, for comparison.
-  const Residual at_start = forceResidual(w, rod_of_id, mass, w.contacts,
+  const Residual at_start = forceResidual(w, rod_of_id, mass, contacts,
                                           [](const Contact& c) { return Vec2(c.fx, c.fy); });
 
-  const std::unique_ptr<LoopStepper> stepper = make_stepper(w);
+  const std::unique_ptr<LoopStepper> stepper = make_stepper(w, std::move(contacts));
   report = AveragingReport{};
   report.seconds = report.total_seconds = double(steps) * dt;
   report.steps = steps;
@@ -122,7 +123,6 @@ analysis::Packing averagedPacking(World& w, double seconds, const AveragingStepp
   for (std::uint64_t k = 0; k < steps; ++k) {
     if ((k & 255) == 0 && stop_check) stop_check(k, steps);
     stepper->step();
-    stepper->syncWorld();
     // Hann weights: the average of a slow oscillation over the window falls as 1/(f T)^2.
     const double s = std::sin(std::numbers::pi * (double(k) + 0.5) / double(steps));
     const double wt = s * s;
@@ -133,8 +133,9 @@ analysis::Packing averagedPacking(World& w, double seconds, const AveragingStepp
       sy[r] += wt * p.y[0][i];
       sth[r] += wt * p.th[0][i];
     }
-    accumulate(sums, w.contacts, wt, fresh);
+    accumulate(sums, stepper->contacts(), wt, fresh);
   }
+  contacts = stepper->contacts();
   report.ke_end = n > 0 ? w.kineticEnergy() / n : 0;
 
   analysis::Packing out;
@@ -180,7 +181,7 @@ analysis::Packing averagedPacking(World& w, double seconds, const AveragingStepp
   return out;
 }
 
-analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double max_window, double tolerance,
+analysis::Packing balancedAveragedPacking(World& w, ContactList& contacts, double first_seconds, double max_window, double tolerance,
                                           const AveragingStepper& make_stepper, const AveragingStopCheck& stop_check,
                                           AveragingReport& report, const WindowDone& on_window) {
   const ParticleStore& ps = w.particles;
@@ -189,7 +190,7 @@ analysis::Packing balancedAveragedPacking(World& w, double first_seconds, double
   double total = 0, start_residual = 0, start_ke = 0;
   double window = first_seconds;
   for (int k = 1;; ++k, window *= 2) {
-    analysis::Packing p = averagedPacking(w, window, make_stepper, stop_check, report);
+    analysis::Packing p = averagedPacking(w, contacts, window, make_stepper, stop_check, report);
     total += report.seconds;
     if (on_window) on_window(k, report);
     if (k == 1) {

@@ -35,10 +35,9 @@ std::string energyProblem(const World& w, const RunProgress& pr, const StepStats
   return s;
 }
 
-std::string deepestContact(World& w, LoopStepper& stepper, double limit) {
-  stepper.syncWorld();
+std::string deepestContact(const World& w, const LoopStepper& stepper, double limit) {
   const Contact* deepest = nullptr;
-  for (const Contact& c : w.contacts)
+  for (const Contact& c : stepper.contacts())
     if (!deepest || c.delta > deepest->delta) deepest = &c;
   char s[320];
   if (!deepest) {

@@ -17,7 +17,7 @@ double mechanicalEnergy(const World& w, int i);
 // the input is left for integration error. Empty: no problem.
 std::string energyProblem(const World& w, const RunProgress& pr, const StepStats& st);
 
-// The deepest contact, described for the overlap guard (syncs world.contacts first).
-std::string deepestContact(World& w, LoopStepper& stepper, double limit);
+// The deepest of the stepper's contacts, described for the overlap guard.
+std::string deepestContact(const World& w, const LoopStepper& stepper, double limit);
 
 }  // namespace rods

@@ -24,7 +24,6 @@ double DepositionLoop::achievedRate() const {
 }
 
 const RunProgress& DepositionLoop::currentProgress() {
-  stepper_.syncWorld();
   pr_.feeder_inserted = feeder_.inserted();
   pr_.feeder_random = feeder_.randomState();
   pr_.wall_seconds = wallSeconds();
@@ -67,8 +66,7 @@ std::string DepositionLoop::seriesRow(std::string& stop) {
   if (pr.feed_end_time >= 0 && pr.landed_time < 0) {
     // The clock starts when the deposit has received the last rod (or at the deadline, for rods
     // that never come to touch anything).
-    stepper_.syncWorld();
-    if (rodsInFlight(w) == 0 || w.time - pr.feed_end_time >= s_.landing_deadline) pr.landed_time = w.time;
+    if (rodsInFlight(w, stepper_.contacts()) == 0 || w.time - pr.feed_end_time >= s_.landing_deadline) pr.landed_time = w.time;
   }
   if (pr.landed_time >= 0) {
     pr.ke_ref = std::max(pr.ke_ref, pr.ke);  // the peak since the last rod landed
@@ -80,11 +78,10 @@ std::string DepositionLoop::seriesRow(std::string& stop) {
 LoopStatus DepositionLoop::status() {
   const World& w = world_;
   LoopStatus st;
-  if (pr_.landed_time < 0) stepper_.syncWorld();  // for the rods in flight
   st.phase = pr_.feed_end_time < 0 ? LoopStatus::Phase::Feeding
              : pr_.landed_time < 0 ? LoopStatus::Phase::Landing
                                    : LoopStatus::Phase::Relaxing;
-  if (st.phase != LoopStatus::Phase::Relaxing) st.rods_in_flight = rodsInFlight(w);
+  if (st.phase != LoopStatus::Phase::Relaxing) st.rods_in_flight = rodsInFlight(w, stepper_.contacts());
   st.inserted = feeder_.inserted();
   st.count = s_.stop.count;
   st.time = w.time;
@@ -110,7 +107,7 @@ LoopOutcome DepositionLoop::unstable(const std::string& why) {
   out.time = world_.time;
   RunProgress pr = pr_;
   pr.wall_seconds = wallSeconds();
-  tell([&](DepositionObserver& o) { o.finished(world_, pr, out); });
+  tell([&](DepositionObserver& o) { o.finished(world_, stepper_.contacts(), pr, out); });
   return out;
 }
 
@@ -123,7 +120,7 @@ LoopOutcome DepositionLoop::run(bool fresh) {
   auto last_progress = t0_, last_checkpoint = t0_;
   const auto checkpoint = [&] {
     const RunProgress& pr = currentProgress();
-    tell([&](DepositionObserver& o) { o.checkpointDue(w, pr); });
+    tell([&](DepositionObserver& o) { o.checkpointDue(w, stepper_.contacts(), pr); });
     last_checkpoint = Clock::now();
   };
 
@@ -133,7 +130,7 @@ LoopOutcome DepositionLoop::run(bool fresh) {
   std::string stop = s_.stop.reasonAt(pr_, w);
   {
     const RunProgress& pr = currentProgress();
-    tell([&](DepositionObserver& o) { o.started(w, pr, fresh); });
+    tell([&](DepositionObserver& o) { o.started(w, stepper_.contacts(), pr, fresh); });
   }
   while (stop.empty()) {
     if (interrupted_) {
@@ -158,7 +155,7 @@ LoopOutcome DepositionLoop::run(bool fresh) {
     if (w.step % s_.snapshot_every == 0) tell([&](DepositionObserver& o) { o.snapshotDue(w); });
     if (series) {
       const RunProgress& pr = currentProgress();
-      tell([&](DepositionObserver& o) { o.goodState(w, pr, !stop.empty()); });
+      tell([&](DepositionObserver& o) { o.goodState(w, stepper_.contacts(), pr, !stop.empty()); });
     }
     if (stop.empty()) stop = s_.stop.stepLimit(w);
     if (s_.checkpoint_every_steps > 0 && w.step % s_.checkpoint_every_steps == 0 && stop.empty()) checkpoint();
@@ -177,15 +174,14 @@ LoopOutcome DepositionLoop::run(bool fresh) {
     }
   }
   if (out.kind == LoopOutcome::Kind::Stopped) {
-    stepper_.syncWorld();
     out.reason = stop;
-    out.settlement = s_.stop.settlementOf(pr_, w);
+    out.settlement = s_.stop.settlementOf(pr_, w, stepper_.contacts());
     out.feed_rate = achievedRate();
   }
   out.step = w.step;
   out.time = w.time;
   const RunProgress& pr = currentProgress();
-  tell([&](DepositionObserver& o) { o.finished(w, pr, out); });
+  tell([&](DepositionObserver& o) { o.finished(w, stepper_.contacts(), pr, out); });
   return out;
 }
 

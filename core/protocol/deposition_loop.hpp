@@ -52,7 +52,7 @@ class DepositionLoop {
   void tell(Call call) {
     for (DepositionObserver* o : observers_) call(*o);
   }
-  // The progress as of now, with world.contacts synced: what a checkpoint of the world records.
+  // The progress as of now: what a checkpoint of the state records.
   const RunProgress& currentProgress();
   void feed();
   // Measures the series row's quantities, runs the energy guard, tells the row and judges the

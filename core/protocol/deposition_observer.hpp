@@ -44,19 +44,19 @@ class DepositionObserver {
  public:
   virtual ~DepositionObserver() = default;
   // Before the first step (there may be none: a continuation at its stop). `fresh`: a new run.
-  virtual void started(const World&, const RunProgress&, bool /*fresh*/) {}
+  // The state is the World and its contacts (the stepper's, key-ordered).
+  virtual void started(const World&, const ContactList&, const RunProgress&, bool /*fresh*/) {}
   virtual void seriesRow(const SeriesRow&) {}
   virtual void snapshotDue(const World&) {}
-  // A series row's state passed the guards (world.contacts current); `stopping`: the run ends at
-  // this step.
-  virtual void goodState(const World&, const RunProgress&, bool /*stopping*/) {}
-  // The step or wall-time cadence of checkpoints (world.contacts current).
-  virtual void checkpointDue(const World&, const RunProgress&) {}
+  // A series row's state passed the guards; `stopping`: the run ends at this step.
+  virtual void goodState(const World&, const ContactList&, const RunProgress&, bool /*stopping*/) {}
+  // The step or wall-time cadence of checkpoints.
+  virtual void checkpointDue(const World&, const ContactList&, const RunProgress&) {}
   virtual void progress(const LoopStatus&) {}
   // Once per process: the feed runs below 90 % of the rate asked for.
   virtual void feedBehind(double /*achieved*/, double /*requested*/, double /*time*/) {}
-  // The end, whatever ended it; world.contacts are current unless the outcome is Unstable.
-  virtual void finished(const World&, const RunProgress&, const LoopOutcome&) {}
+  // The end, whatever ended it; the state is not one to keep when the outcome is Unstable.
+  virtual void finished(const World&, const ContactList&, const RunProgress&, const LoopOutcome&) {}
 };
 
 }  // namespace rods

@@ -19,8 +19,8 @@ class LoopStepper {
   virtual void step() = 0;
   // After particles were added to the world between steps.
   virtual void particlesChanged() = 0;
-  // Makes world.contacts current (a stepper that keeps its contacts elsewhere copies them back).
-  virtual void syncWorld() = 0;
+  // The state's contacts after the last step, sorted by key: the stepper owns them.
+  virtual const ContactList& contacts() const = 0;
   virtual const StepStats& lastStats() const = 0;
   // The in-situ columns of the last step for `rods` mobile rods; none when not measured.
   virtual std::optional<InSituColumns> inSitu(int /*rods*/) const { return std::nullopt; }

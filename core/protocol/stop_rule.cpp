@@ -53,9 +53,9 @@ std::string StopRule::reasonAt(const RunProgress& pr, const World& w) const {
   return r.empty() ? stepLimit(w) : r;
 }
 
-Settlement StopRule::settlementOf(const RunProgress& pr, const World& w) const {
+Settlement StopRule::settlementOf(const RunProgress& pr, const World& w, const ContactList& contacts) const {
   Settlement st;
-  st.rods_in_flight = rodsInFlightAtEnd(w);  // a rod between micro-bounces is not in flight
+  st.rods_in_flight = rodsInFlightAtEnd(w, contacts);  // a rod between micro-bounces is not in flight
   st.ke_decades = keDecades(pr);
   st.ke_orders = ke_orders;
   st.settled = pr.landed_time >= 0 && st.rods_in_flight == 0 &&

@@ -37,7 +37,7 @@ struct StopRule {
   std::string reasonAt(const RunProgress& pr, const World& w) const;
   // Whether the final state is a packing: no rod in flight, and the KE rule met or at least half
   // of its decades reached (a cohesive packing that still rings counts; a deposit still falling not).
-  Settlement settlementOf(const RunProgress& pr, const World& w) const;
+  Settlement settlementOf(const RunProgress& pr, const World& w, const ContactList& contacts) const;
 };
 
 }  // namespace rods
