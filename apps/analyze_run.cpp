@@ -348,6 +348,40 @@ JanssenFitRecord fitRecord(const analysis::JanssenFit& fit) {
   return {fit.sigma_m, fit.sigma_m_error, fit.h_s, fit.h_s_error, fit.converged, fit.points};
 }
 
+// The histograms against height and angle, and the orientation correlation.
+void recordProfiles(AnalysisRecord& a, const analysis::AnalysisResult& r) {
+  a.density_height = r.density.y_centre;
+  a.density_fraction = r.density.fraction;
+  a.orientation_theta = r.orientation.centre;
+  a.orientation_density = r.orientation.density;
+  a.principal_phi = r.principal_direction.centre;
+  a.principal_density = r.principal_direction.density;
+  a.correlation_r = r.q.r;
+  a.correlation_q = r.q.q;
+  a.correlation_pairs = reals(r.q.pairs);
+}
+
+// The RVE pressure against depth, with the coarse-grained field's beside it.
+void recordPressure(AnalysisRecord& a, const analysis::PressureProfile& pressure,
+                    const std::vector<double>& field_at_profile) {
+  a.pressure_depth = pressure.depth;
+  a.pressure_pressure = pressure.pressure;
+  a.pressure_rods = reals(pressure.rods);
+  a.pressure_field = field_at_profile;
+}
+
+// The vertical load across lines, and the walls' stresses in bands of depth.
+void recordLoad(AnalysisRecord& a, const analysis::LoadProfile& load) {
+  a.load_depth = load.depth;
+  a.load_vertical_stress = load.vertical_stress;
+  a.load_weight = load.weight;
+  a.load_wall_support = load.wall_support;
+  a.load_rods_above = reals(load.rods_above);
+  a.wall_depth = load.band_depth;
+  a.wall_normal_stress = load.wall_normal_stress;
+  a.wall_shear_stress = load.wall_shear_stress;
+}
+
 // The /analysis record (docs/output.md) of one analysis; `report` is empty when not averaged.
 AnalysisRecord recordOf(const analysis::AnalysisResult& r, const Packing& p, const AnalysedScene& scene,
                         const AveragingReport& report, const std::vector<double>& field_at_profile) {
@@ -368,27 +402,9 @@ AnalysisRecord recordOf(const analysis::AnalysisResult& r, const Packing& p, con
   a.averaging = report;
   a.janssen = fitRecord(r.janssen);
   a.janssen_load = fitRecord(r.janssen_load);
-  a.density_height = r.density.y_centre;
-  a.density_fraction = r.density.fraction;
-  a.orientation_theta = r.orientation.centre;
-  a.orientation_density = r.orientation.density;
-  a.correlation_r = r.q.r;
-  a.correlation_q = r.q.q;
-  a.correlation_pairs = reals(r.q.pairs);
-  a.principal_phi = r.principal_direction.centre;
-  a.principal_density = r.principal_direction.density;
-  a.pressure_depth = r.pressure.depth;
-  a.pressure_pressure = r.pressure.pressure;
-  a.pressure_rods = reals(r.pressure.rods);
-  a.pressure_field = field_at_profile;
-  a.load_depth = r.load.depth;
-  a.load_vertical_stress = r.load.vertical_stress;
-  a.load_weight = r.load.weight;
-  a.load_wall_support = r.load.wall_support;
-  a.load_rods_above = reals(r.load.rods_above);
-  a.wall_depth = r.load.band_depth;
-  a.wall_normal_stress = r.load.wall_normal_stress;
-  a.wall_shear_stress = r.load.wall_shear_stress;
+  recordProfiles(a, r);
+  recordPressure(a, r.pressure, field_at_profile);
+  recordLoad(a, r.load);
   for (std::size_t i = 0; i < r.particle_stress.sigma.size(); ++i) {
     const analysis::Tensor2& t = r.particle_stress.sigma[i];
     a.particle_stress_sigma.insert(a.particle_stress_sigma.end(), {t(0, 0), t(0, 1), t(1, 0), t(1, 1)});

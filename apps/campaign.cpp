@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <utility>
 
 #include "campaign_report.hpp"
 #include "process_pool.hpp"
@@ -62,6 +63,149 @@ void printPlan(const CampaignSpec& c, const std::vector<PlannedRun>& plan) {
               c.out.c_str());
 }
 
+// The plan's runs not finished and analysed yet, in plan order.
+std::vector<std::size_t> runsToDo(const std::vector<PlannedRun>& plan) {
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.size(); ++i)
+    if (plan[i].state != RunState::Done) todo.push_back(i);
+  return todo;
+}
+
+// The local campaign's process pool: at most parallel_runs children at once, each run deposited
+// (or resumed) and then analysed; a signal is forwarded once and stops what has not started.
+// What became of each run is kept for the closing report.
+class LocalCampaign {
+ public:
+  LocalCampaign(const CampaignSpec& c, const std::vector<PlannedRun>& plan, std::vector<std::size_t> todo,
+                const SignalScope& signals, const CampaignOptions& o)
+      : c_(c), plan_(plan), todo_(std::move(todo)), signals_(signals), o_(o) {}
+
+  // Until every run to do has ended, or a signal stopped the running ones (none is started then).
+  void run() {
+    while ((next_ < todo_.size() && !stop_signal_) || !running_.empty()) {
+      while (!stop_signal_ && next_ < todo_.size() && running_.size() < static_cast<std::size_t>(c_.parallel_runs)) {
+        const std::size_t i = todo_[next_++];
+        start(i, plan_[i].simulate.empty());
+      }
+      forwardSignal();
+      reapEnded();
+    }
+  }
+
+  // The runs that failed, did not settle or were interrupted, and how to resume the last.
+  void printOutcome(const std::string& campaign_toml) const {
+    for (const std::string& f : failed_) std::printf("failed: %s\n", f.c_str());
+    for (const std::string& n : not_settled_) std::printf("not settled: %s\n", n.c_str());
+    if (!stop_signal_ && interrupted_.empty()) return;
+    std::printf("interrupted:");
+    for (const std::string& n : interrupted_) std::printf(" %s", n.c_str());
+    if (next_ < todo_.size())
+      std::printf("%s%zu run(s) not started", interrupted_.empty() ? " " : "; ", todo_.size() - next_);
+    std::printf("\nrun the same command again to resume them: rods campaign %s\n", campaign_toml.c_str());
+  }
+
+  int stopSignal() const { return stop_signal_; }
+  const std::vector<std::string>& failed() const { return failed_; }  // "name: why"
+  bool anyInterrupted() const { return !interrupted_.empty(); }
+
+ private:
+  void start(std::size_t i, bool analysing);
+  void forwardSignal();
+  void reapEnded();
+  void onEnded(const Running& done, const Exit& e);
+  void printEnded(const Running& done, const Exit& e, bool unsettled) const;
+
+  const CampaignSpec& c_;
+  const std::vector<PlannedRun>& plan_;
+  const std::vector<std::size_t> todo_;
+  const SignalScope& signals_;
+  const CampaignOptions& o_;
+  std::vector<Running> running_;
+  std::vector<std::string> failed_, interrupted_;  // "name: why"
+  std::vector<std::string> not_settled_;
+  std::size_t next_ = 0;  // into todo_
+  int stop_signal_ = 0;
+};
+
+void LocalCampaign::start(std::size_t i, bool analysing) {
+  const PlannedRun& r = plan_[i];
+  fs::create_directories(r.dir);
+  const std::string log = r.dir + "/log.txt";
+  std::string error;
+  const pid_t pid = spawn(analysing ? r.analyze : r.simulate, log, signals_.oldMask(), error);
+  if (pid < 0) {
+    failed_.push_back(r.name + ": " + error);
+    std::printf("FAILED %s: %s\n", r.name.c_str(), error.c_str());
+    return;
+  }
+  running_.push_back({pid, i, analysing, Clock::now()});
+  writeRunStatus(r.dir, currentRunStatus("running", stepName(r, analysing)));
+  if (!o_.quiet) std::printf("start  %-24s %s\n", r.name.c_str(), stepName(r, analysing));
+  std::fflush(stdout);
+}
+
+// The children have their own process groups (a terminal's Ctrl-C reaches only the campaign):
+// pass the signal on, so that each stops at its next checkpoint.
+void LocalCampaign::forwardSignal() {
+  const int sig = signals_.wait(1.0);
+  if (!sig) return;
+  if (!stop_signal_)
+    std::printf("campaign: signal %d: stopping the %zu running run(s) at their next checkpoint\n", sig,
+                running_.size());
+  stop_signal_ = sig;
+  for (const Running& r : running_) kill(r.pid, sig);  // a second signal kills them at once
+  std::fflush(stdout);
+}
+
+void LocalCampaign::reapEnded() {
+  for (std::size_t k = 0; k < running_.size();) {
+    int status = 0;
+    if (waitpid(running_[k].pid, &status, WNOHANG) != running_[k].pid) {
+      ++k;
+      continue;
+    }
+    const Running done = running_[k];
+    running_.erase(running_.begin() + k);
+    onEnded(done, exitOf(status));
+    std::fflush(stdout);
+  }
+}
+
+// A deposit that ended well is followed by its analysis; any other end is recorded.
+void LocalCampaign::onEnded(const Running& done, const Exit& e) {
+  const PlannedRun& r = plan_[done.run];
+  const char* what = stepName(r, done.analysing);
+  writeRunStatus(r.dir, currentRunStatus(stateAfter(e, done.analysing), what, e.code));
+  // A run that ran to its stop without settling is finished: analysed, marked in the summary.
+  const bool unsettled = !done.analysing && e.code == kExitNotSettled;
+  if (unsettled) not_settled_.push_back(r.name);
+  printEnded(done, e, unsettled);
+  if ((e.code == 0 || unsettled) && !done.analysing) {
+    if (!stop_signal_) start(done.run, true);
+    else interrupted_.push_back(r.name + " (finished; analysis not started)");
+  } else if (e.code == 0) {
+    // finished and analysed
+  } else if (e.interrupted()) {
+    interrupted_.push_back(r.name);
+  } else {
+    const std::string why = e.signal ? "killed by signal " + std::to_string(e.signal) : "exit " + std::to_string(e.code);
+    failed_.push_back(r.name + " (" + what + " " + why + "): see " + r.dir + "/log.txt");
+    std::printf("       log: %s/log.txt\n", r.dir.c_str());
+  }
+}
+
+// With --quiet only a failed or stopped step has its line; an unsettled deposit always has its warning.
+void LocalCampaign::printEnded(const Running& done, const Exit& e, bool unsettled) const {
+  const PlannedRun& r = plan_[done.run];
+  if (!o_.quiet || (e.code != 0 && !unsettled))
+    std::printf("%s %-24s %s exit %d, %s\n",
+                e.code == 0 ? "done  " : unsettled ? "UNSETTLED" : e.interrupted() ? "stop  " : "FAILED",
+                r.name.c_str(), stepName(r, done.analysing), e.code, clockTime(since(done.start)).c_str());
+  if (unsettled)
+    std::printf("warning: %s did not settle (rods in flight or KE far from the criterion, see %s/log.txt); "
+                "analysed anyway and marked in the summary\n", r.name.c_str(), r.dir.c_str());
+}
+
 }  // namespace
 
 int runCampaign(const std::string& campaign_toml, const std::string& rods, const CampaignOptions& o) {
@@ -74,104 +218,24 @@ int runCampaign(const std::string& campaign_toml, const std::string& rods, const
   fs::create_directories(c.out);
   // One campaign per folder; each run's child locks its own run folder as well.
   const RunLock lock(c.out, "campaign");
-  std::vector<PlannedRun> plan = planCampaign(c, rods, o.reanalyze);  // read under the lock
-
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < plan.size(); ++i)
-    if (plan[i].state != RunState::Done) todo.push_back(i);
+  const std::vector<PlannedRun> plan = planCampaign(c, rods, o.reanalyze);  // read under the lock
+  std::vector<std::size_t> todo = runsToDo(plan);
   std::printf("campaign %s: %zu runs, %zu to do (%zu finished already), %d at once -> %s\n", c.name.c_str(),
               plan.size(), todo.size(), plan.size() - todo.size(), c.parallel_runs, c.out.c_str());
   std::fflush(stdout);
 
   const SignalScope signals;
-  std::vector<Running> running;
-  std::vector<std::string> failed, interrupted;  // "name: why"
-  std::vector<std::string> not_settled;
-  std::size_t next = 0;
-  int stop_signal = 0;
-
-  const auto start = [&](std::size_t i, bool analysing) {
-    const PlannedRun& r = plan[i];
-    fs::create_directories(r.dir);
-    const std::string log = r.dir + "/log.txt";
-    std::string error;
-    const pid_t pid = spawn(analysing ? r.analyze : r.simulate, log, signals.oldMask(), error);
-    if (pid < 0) {
-      failed.push_back(r.name + ": " + error);
-      std::printf("FAILED %s: %s\n", r.name.c_str(), error.c_str());
-      return;
-    }
-    running.push_back({pid, i, analysing, Clock::now()});
-    writeRunStatus(r.dir, currentRunStatus("running", stepName(r, analysing)));
-    if (!o.quiet) std::printf("start  %-24s %s\n", r.name.c_str(), stepName(r, analysing));
-    std::fflush(stdout);
-  };
-
-  while ((next < todo.size() && !stop_signal) || !running.empty()) {
-    while (!stop_signal && next < todo.size() && running.size() < static_cast<std::size_t>(c.parallel_runs)) {
-      const std::size_t i = todo[next++];
-      start(i, plan[i].simulate.empty());
-    }
-    if (const int sig = signals.wait(1.0)) {
-      if (!stop_signal)
-        std::printf("campaign: signal %d: stopping the %zu running run(s) at their next checkpoint\n", sig,
-                    running.size());
-      stop_signal = sig;
-      for (const Running& r : running) kill(r.pid, sig);  // a second signal kills them at once
-      std::fflush(stdout);
-    }
-    for (std::size_t k = 0; k < running.size();) {
-      int status = 0;
-      if (waitpid(running[k].pid, &status, WNOHANG) != running[k].pid) {
-        ++k;
-        continue;
-      }
-      const Running done = running[k];
-      running.erase(running.begin() + k);
-      const PlannedRun& r = plan[done.run];
-      const Exit e = exitOf(status);
-      const char* what = stepName(r, done.analysing);
-      writeRunStatus(r.dir, currentRunStatus(stateAfter(e, done.analysing), what, e.code));
-      // A run that ran to its stop without settling is finished: analysed, marked in the summary.
-      const bool unsettled = !done.analysing && e.code == kExitNotSettled;
-      if (unsettled) not_settled.push_back(r.name);
-      if (!o.quiet || (e.code != 0 && !unsettled))
-        std::printf("%s %-24s %s exit %d, %s\n",
-                    e.code == 0 ? "done  " : unsettled ? "UNSETTLED" : e.interrupted() ? "stop  " : "FAILED",
-                    r.name.c_str(), what, e.code, clockTime(since(done.start)).c_str());
-      if (unsettled)
-        std::printf("warning: %s did not settle (rods in flight or KE far from the criterion, see %s/log.txt); "
-                    "analysed anyway and marked in the summary\n", r.name.c_str(), r.dir.c_str());
-      if ((e.code == 0 || unsettled) && !done.analysing) {
-        if (!stop_signal) start(done.run, true);
-        else interrupted.push_back(r.name + " (finished; analysis not started)");
-      } else if (e.code == 0) {
-        // finished and analysed
-      } else if (e.interrupted()) {
-        interrupted.push_back(r.name);
-      } else {
-        const std::string why = e.signal ? "killed by signal " + std::to_string(e.signal) : "exit " + std::to_string(e.code);
-        failed.push_back(r.name + " (" + what + " " + why + "): see " + r.dir + "/log.txt");
-        std::printf("       log: %s/log.txt\n", r.dir.c_str());
-      }
-      std::fflush(stdout);
-    }
-  }
-
-  for (const std::string& f : failed) std::printf("failed: %s\n", f.c_str());
-  for (const std::string& n : not_settled) std::printf("not settled: %s\n", n.c_str());
-  if (stop_signal || !interrupted.empty()) {
-    std::printf("interrupted:");
-    for (const std::string& n : interrupted) std::printf(" %s", n.c_str());
-    if (next < todo.size()) std::printf("%s%zu run(s) not started", interrupted.empty() ? " " : "; ", todo.size() - next);
-    std::printf("\nrun the same command again to resume them: rods campaign %s\n", campaign_toml.c_str());
-  }
+  LocalCampaign campaign(c, plan, std::move(todo), signals, o);
+  campaign.run();
+  campaign.printOutcome(campaign_toml);
+  int stop_signal = campaign.stopSignal();
   if (stop_signal) return 128 + stop_signal;
 
+  std::vector<std::string> failed = campaign.failed();
   int figures = 0;
   const std::size_t rows = writeSummary(c, plan, since(t0), signals, stop_signal, failed, figures);
   if (stop_signal) return 128 + stop_signal;
-  return failed.empty() && interrupted.empty() && rows == plan.size() && figures == 0 ? 0 : 1;
+  return failed.empty() && !campaign.anyInterrupted() && rows == plan.size() && figures == 0 ? 0 : 1;
 }
 
 // ---------------------------------------------------------------------------------------------

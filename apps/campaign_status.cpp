@@ -19,15 +19,10 @@ namespace rods {
 
 namespace fs = std::filesystem;
 
+// In the enum's order, which the totals line of printCampaignStatus counts in as well.
 const char* toString(RunVerdict p) {
-  switch (p) {
-    case RunVerdict::Done: return "done";
-    case RunVerdict::Running: return "running";
-    case RunVerdict::Waiting: return "waiting";
-    case RunVerdict::Stopped: return "stopped";
-    case RunVerdict::Failed: return "failed";
-    default: return "not started";
-  }
+  static const char* const names[] = {"done", "running", "waiting", "stopped", "failed", "not started"};
+  return names[static_cast<int>(p)];
 }
 
 RunJudgement judgeRun(const RunEvidence& e) {
@@ -128,24 +123,62 @@ std::string thisHost() {
   return gethostname(b, sizeof b - 1) == 0 ? b : "";
 }
 
+// The Slurm jobs to ask about: the newest array's, and each run's own from its status.
+std::vector<std::string> jobsToAsk(const std::string& array_job, const std::vector<RunEvidence>& ev) {
+  std::vector<std::string> jobs;
+  if (!array_job.empty()) jobs.push_back(array_job);
+  for (const RunEvidence& e : ev)
+    if (e.status && !e.status->slurm_job.empty()) {
+      const std::string owner = e.status->slurm_job.substr(0, e.status->slurm_job.find('_'));
+      if (std::find(jobs.begin(), jobs.end(), owner) == jobs.end()) jobs.push_back(owner);
+    }
+  return jobs;
+}
+
+// The run's task: the newest array's task for this run (index i), else the one that last ran it;
+// the first of them that squeue lists, with its state.
+void findTask(RunEvidence& e, std::size_t i, const std::string& array_job,
+              const std::optional<std::map<std::string, QueueEntry>>& queue) {
+  std::vector<std::string> candidates;
+  if (!array_job.empty()) candidates.push_back(array_job + "_" + std::to_string(i));
+  if (e.status && !e.status->slurm_job.empty()) candidates.push_back(e.status->slurm_job);
+  e.queue_known = queue.has_value();
+  for (const std::string& t : candidates) {
+    if (e.job.empty()) e.job = t;
+    if (!queue) continue;
+    const auto q = queue->find(t);
+    if (q != queue->end()) {
+      e.job = t;
+      e.queue_state = q->second.state;
+      e.queue_reason = q->second.reason;
+      break;
+    }
+  }
+}
+
+// A run file may be open in a running task or local process: then it is not read. A Slurm task
+// counts as running only while squeue lists it; a local process while its pid lives.
+void readUnlessLive(RunEvidence& e, const CampaignSpec& c, const std::string& name, const std::string& host) {
+  if (e.status && e.status->state == "running" && e.status->host == host && e.status->pid > 0)
+    e.process_alive = ::kill(static_cast<pid_t>(e.status->pid), 0) == 0 || errno == EPERM;
+  const bool says_running = e.status && e.status->state == "running";
+  const bool slurm_task = says_running && !e.status->slurm_job.empty() && e.queue_known;
+  const bool live = e.queue_state == "RUNNING" || (says_running && !slurm_task && e.process_alive != false);
+  if (live) return;
+  e.disk = planOneRun(c, name, "rods").state;
+  if (e.disk != RunState::Done && e.queue_state.empty() && !e.job.empty() && e.queue_known)
+    e.accounting_state = accountingOf(e.job);
+}
+
 }  // namespace
 
 int printCampaignStatus(const std::string& campaign_toml) {
   const CampaignSpec c = loadCampaign(campaign_toml);
   const std::vector<std::string> names = runNames(c);
   const std::string array_job = lastArrayJob((fs::path(c.out) / "slurm" / "jobs.txt").string());
-
-  // The tasks to ask Slurm about: the newest array's, and each run's own from its status.
   std::vector<RunEvidence> ev(names.size());
-  std::vector<std::string> jobs;
-  if (!array_job.empty()) jobs.push_back(array_job);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    ev[i].status = readRunStatus((fs::path(c.out) / names[i]).string());
-    if (ev[i].status && !ev[i].status->slurm_job.empty()) {
-      const std::string owner = ev[i].status->slurm_job.substr(0, ev[i].status->slurm_job.find('_'));
-      if (std::find(jobs.begin(), jobs.end(), owner) == jobs.end()) jobs.push_back(owner);
-    }
-  }
+  for (std::size_t i = 0; i < names.size(); ++i) ev[i].status = readRunStatus((fs::path(c.out) / names[i]).string());
+  const std::vector<std::string> jobs = jobsToAsk(array_job, ev);
   const std::optional<std::map<std::string, QueueEntry>> queue = jobs.empty() ? std::nullopt : queueOf(jobs);
   const std::string host = thisHost();
 
@@ -153,37 +186,9 @@ int printCampaignStatus(const std::string& campaign_toml) {
   std::printf("campaign %s (%s): %zu runs -> %s%s\n", c.name.c_str(), campaign_toml.c_str(), names.size(),
               c.out.c_str(), array_job.empty() ? "" : (", Slurm array job " + array_job).c_str());
   for (std::size_t i = 0; i < names.size(); ++i) {
-    RunEvidence& e = ev[i];
-    // The newest array's task for this run, else the one that last ran it.
-    std::vector<std::string> candidates;
-    if (!array_job.empty()) candidates.push_back(array_job + "_" + std::to_string(i));
-    if (e.status && !e.status->slurm_job.empty()) candidates.push_back(e.status->slurm_job);
-    e.queue_known = queue.has_value();
-    for (const std::string& t : candidates) {
-      if (e.job.empty()) e.job = t;
-      if (queue) {
-        const auto q = queue->find(t);
-        if (q != queue->end()) {
-          e.job = t;
-          e.queue_state = q->second.state;
-          e.queue_reason = q->second.reason;
-          break;
-        }
-      }
-    }
-    if (e.status && e.status->state == "running" && e.status->host == host && e.status->pid > 0)
-      e.process_alive = ::kill(static_cast<pid_t>(e.status->pid), 0) == 0 || errno == EPERM;
-    // A run file may be open in a running task or local process: then it is not read. A Slurm
-    // task counts as running only while squeue lists it; a local process while its pid lives.
-    const bool says_running = e.status && e.status->state == "running";
-    const bool slurm_task = says_running && !e.status->slurm_job.empty() && e.queue_known;
-    const bool live = e.queue_state == "RUNNING" || (says_running && !slurm_task && e.process_alive != false);
-    if (!live) {
-      e.disk = planOneRun(c, names[i], "rods").state;
-      if (e.disk != RunState::Done && e.queue_state.empty() && !e.job.empty() && queue)
-        e.accounting_state = accountingOf(e.job);
-    }
-    const RunJudgement j = judgeRun(e);
+    findTask(ev[i], i, array_job, queue);
+    readUnlessLive(ev[i], c, names[i], host);
+    const RunJudgement j = judgeRun(ev[i]);
     ++count[static_cast<int>(j.progress)];
     std::printf("  %-24s %-11s %s\n", names[i].c_str(), toString(j.progress), j.detail.c_str());
   }

@@ -83,15 +83,15 @@ void checkSbatchOption(const std::string& opt) {
   }
 }
 
-}  // namespace
-
-SlurmScripts slurmScripts(const CampaignSpec& c, const std::vector<PlannedRun>& plan, const std::string& rods,
-                          const std::string& campaign_file, const std::string& work_dir, const SlurmOptions& o) {
+void checkSlurmOptions(const SlurmOptions& o) {
   if (o.signal_seconds < 1 || o.signal_seconds > 65535)
     throw ConfigError("--signal-before " + std::to_string(o.signal_seconds) +
                       ": must be from 1 to 65535 seconds (Slurm's --signal range)");
   for (const std::string& opt : o.sbatch_options) checkSbatchOption(opt);
+}
 
+// The scripts' folder and paths, and the plan's runs still to do (the array's task indices).
+SlurmScripts scriptPaths(const CampaignSpec& c, const std::vector<PlannedRun>& plan, const std::string& work_dir) {
   SlurmScripts s;
   const fs::path out = fs::path(work_dir) / c.out;
   s.folder = (out.lexically_normal() / "slurm").string();
@@ -101,36 +101,53 @@ SlurmScripts slurmScripts(const CampaignSpec& c, const std::vector<PlannedRun>& 
   s.jobs_path = s.folder + "/jobs.txt";
   for (std::size_t i = 0; i < plan.size(); ++i)
     if (plan[i].state != RunState::Done) s.tasks.push_back(i);
+  return s;
+}
 
-  std::string extra;
-  for (const std::string& opt : o.sbatch_options) extra += "#SBATCH " + opt + "\n";
+// What the array and the summary scripts share.
+struct ScriptContext {
+  const CampaignSpec& c;
+  std::string campaign_file;
+  std::string work_dir;
+  std::string extra_sbatch;   // the user's --sbatch-option lines
+  std::string rods_campaign;  // `rods campaign FILE`, quoted for bash
+};
+
+// The array script's #SBATCH lines, read by sbatch up to the first command.
+void writeArrayHeader(std::ostream& a, const ScriptContext& x, const SlurmScripts& s, int signal_seconds) {
   // threads_per_run = 0 means every core: the task takes a whole node.
-  const std::string cpus = c.threads_per_run > 0 ? "#SBATCH --cpus-per-task=" + std::to_string(c.threads_per_run) + "\n"
-                                                 : "#SBATCH --exclusive\n";
-  const std::string rods_campaign = shellQuote(rods) + " campaign " + shellQuote(campaign_file);
-
-  std::ostringstream a;
+  const std::string cpus = x.c.threads_per_run > 0
+                               ? "#SBATCH --cpus-per-task=" + std::to_string(x.c.threads_per_run) + "\n"
+                               : "#SBATCH --exclusive\n";
   a << "#!/bin/bash\n"
-    << "# Campaign " << c.name << " (" << campaign_file << ") on Slurm, one array task per run; written by\n"
+    << "# Campaign " << x.c.name << " (" << x.campaign_file << ") on Slurm, one array task per run; written by\n"
     << "# `rods campaign FILE --scheduler slurm`. Submit it with submit.sh (the summary job follows it).\n"
-    << "#SBATCH --job-name=rods-" << c.name << "\n"
+    << "#SBATCH --job-name=rods-" << x.c.name << "\n"
     << "#SBATCH --array=" << arrayRange(s.tasks) << "\n"
     << cpus
-    << "#SBATCH --signal=B:USR1@" << o.signal_seconds << "\n"
+    << "#SBATCH --signal=B:USR1@" << signal_seconds << "\n"
     << "#SBATCH --requeue\n"
     << "#SBATCH --open-mode=append\n"
     << "#SBATCH --output=" << sbatchPath(s.folder, "task_%a.out") << "\n"
-    << extra
-    << "\n"
-    << ": \"${SLURM_ARRAY_TASK_ID:?this is a Slurm job array script: submit it with sbatch}\"\n"
+    << x.extra_sbatch
+    << "\n";
+}
+
+// The task's run: its name from the task index, in the folder the campaign was launched from.
+void writeArrayTask(std::ostream& a, const ScriptContext& x, const std::vector<PlannedRun>& plan) {
+  a << ": \"${SLURM_ARRAY_TASK_ID:?this is a Slurm job array script: submit it with sbatch}\"\n"
     << "# The task index is the run's place in the campaign's grid (d, then Bo, then seed).\n"
     << "runs=(";
   for (std::size_t i = 0; i < plan.size(); ++i) a << (i ? " " : "") << shellQuote(plan[i].name);
   a << ")\n"
     << "run=${runs[$SLURM_ARRAY_TASK_ID]}\n"
-    << "cd " << shellQuote(work_dir) << " || exit 1\n"
-    << "\n"
-    << "# USR1 (--signal above) comes only to this shell, some minutes before the time limit: pass a\n"
+    << "cd " << shellQuote(x.work_dir) << " || exit 1\n"
+    << "\n";
+}
+
+// rods under the time limit signal: a checkpoint, then a requeue of the task.
+void writeArraySignals(std::ostream& a, const ScriptContext& x) {
+  a << "# USR1 (--signal above) comes only to this shell, some minutes before the time limit: pass a\n"
     << "# TERM to rods, which stops with a checkpoint, then requeue the task. On scancel, scontrol\n"
     << "# requeue or preemption Slurm sends TERM to every process of the job, rods included: only\n"
     << "# wait for its checkpoint (a second TERM would kill it before the checkpoint is written).\n"
@@ -140,7 +157,7 @@ SlurmScripts slurmScripts(const CampaignSpec& c, const std::vector<PlannedRun>& 
     << "trap on_time_limit USR1\n"
     << "trap 'signalled=1' TERM INT\n"
     << "# Its own process group (setsid), so that the TERM above reaches rods and its run at once.\n"
-    << "setsid -w " << rods_campaign << " --run \"$run\" &\n"
+    << "setsid -w " << x.rods_campaign << " --run \"$run\" &\n"
     << "pid=$!\n"
     << "while :; do\n"
     << "  signalled=0\n"
@@ -156,21 +173,24 @@ SlurmScripts slurmScripts(const CampaignSpec& c, const std::vector<PlannedRun>& 
     << "  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
     << "fi\n"
     << "exit \"$status\"\n";
-  s.array_text = a.str();
+}
 
+std::string summaryScript(const ScriptContext& x, const SlurmScripts& s) {
   std::ostringstream m;
   m << "#!/bin/bash\n"
-    << "# Campaign " << c.name << ": summary and figures once every task of the array has ended\n"
+    << "# Campaign " << x.c.name << ": summary and figures once every task of the array has ended\n"
     << "# (submitted with --dependency=afterany:ARRAY_JOB by submit.sh); lists the runs that did not finish.\n"
-    << "#SBATCH --job-name=rods-" << c.name << "-summary\n"
+    << "#SBATCH --job-name=rods-" << x.c.name << "-summary\n"
     << "#SBATCH --cpus-per-task=1\n"
     << "#SBATCH --output=" << sbatchPath(s.folder, "summary_%j.out") << "\n"
-    << extra
+    << x.extra_sbatch
     << "\n"
-    << "cd " << shellQuote(work_dir) << " || exit 1\n"
-    << "exec " << rods_campaign << " --summary\n";
-  s.summary_text = m.str();
+    << "cd " << shellQuote(x.work_dir) << " || exit 1\n"
+    << "exec " << x.rods_campaign << " --summary\n";
+  return m.str();
+}
 
+std::string submitScript(const CampaignSpec& c, const SlurmScripts& s) {
   std::ostringstream u;
   u << "#!/bin/bash\n"
     << "# Submits campaign " << c.name << ": the job array, then the summary job after it; appends the\n"
@@ -183,7 +203,25 @@ SlurmScripts slurmScripts(const CampaignSpec& c, const std::vector<PlannedRun>& 
     << "printf 'array %s\\nsummary %s\\n' \"$array\" \"$summary\" >> " << shellQuote(s.jobs_path) << "\n"
     << "echo \"submitted: array job $array (" << s.tasks.size() << " tasks: " << arrayRange(s.tasks)
     << "), summary job $summary after it\"\n";
-  s.submit_text = u.str();
+  return u.str();
+}
+
+}  // namespace
+
+SlurmScripts slurmScripts(const CampaignSpec& c, const std::vector<PlannedRun>& plan, const std::string& rods,
+                          const std::string& campaign_file, const std::string& work_dir, const SlurmOptions& o) {
+  checkSlurmOptions(o);
+  SlurmScripts s = scriptPaths(c, plan, work_dir);
+  std::string extra;
+  for (const std::string& opt : o.sbatch_options) extra += "#SBATCH " + opt + "\n";
+  const ScriptContext x{c, campaign_file, work_dir, extra, shellQuote(rods) + " campaign " + shellQuote(campaign_file)};
+  std::ostringstream a;
+  writeArrayHeader(a, x, s, o.signal_seconds);
+  writeArrayTask(a, x, plan);
+  writeArraySignals(a, x);
+  s.array_text = a.str();
+  s.summary_text = summaryScript(x, s);
+  s.submit_text = submitScript(c, s);
   return s;
 }
 

@@ -210,8 +210,10 @@ std::string runName(double d, double bo, std::int64_t seed) {
 }
 
 
-CampaignSpec parseCampaign(const std::string& text, const std::string& src) {
-  const toml::table root = parseToml(text, src);
+namespace {
+
+// Only the tables [campaign] and [scene], and in [campaign] only its keys; returns [campaign].
+const toml::table& campaignTable(const toml::table& root, const std::string& src) {
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
     if (key != "campaign" && key != "scene")
@@ -228,32 +230,21 @@ CampaignSpec parseCampaign(const std::string& text, const std::string& src) {
       throw ConfigError(src + ": unknown key 'campaign." + std::string(k.str()) +
                         "': allowed are name, out, aspect_ratios, bond_numbers, seeds, parallel_runs, threads_per_run, "
                         "average_seconds");
+  return *ct;
+}
 
-  CampaignSpec c;
-  c.source = src;
-  c.out = textKey(*ct, "out", src, true, "");
-  c.name = textKey(*ct, "name", src, false, fs::path(src).stem().string());
-  c.aspect_ratios = realList(*ct, "aspect_ratios", src);
-  c.bond_numbers = realList(*ct, "bond_numbers", src);
-  c.seeds = seedList(*ct, src);
+// The grid's three lists, each without repeats (each grid value names a run folder).
+void readGrid(const toml::table& ct, const std::string& src, CampaignSpec& c) {
+  c.aspect_ratios = realList(ct, "aspect_ratios", src);
+  c.bond_numbers = realList(ct, "bond_numbers", src);
+  c.seeds = seedList(ct, src);
   rejectDuplicates(c.aspect_ratios, src + ": campaign.aspect_ratios");
   rejectDuplicates(c.bond_numbers, src + ": campaign.bond_numbers");
   rejectDuplicates(c.seeds, src + ": campaign.seeds");
-  c.parallel_runs = intKey(*ct, "parallel_runs", 1, 1, 256, src, "runs at once, each a separate process");
-  c.threads_per_run = intKey(*ct, "threads_per_run", 1, 0, 4096, src, "worker threads of each run; 0: all cores");
-  if (const toml::node* n = ct->get("average_seconds"); n && n->is_string()) {
-    if (n->value<std::string>().value() != "auto")
-      throw ConfigError(src + ": campaign.average_seconds = " + show(*n) +
-                        ": must be \"auto\" or a number of seconds >= 0 (time averaging of each final state "
-                        "before its stress analysis; 0: none)");
-  } else if (n) {
-    c.average.automatic = false;
-    c.average.seconds = realKey(*ct, "average_seconds", 0.0, 0.0, kMaxRequestedAveragingSeconds, src,
-                                 "\"auto\" or seconds of time averaging of each final state before its "
-                                 "stress analysis; 0: none");
-  }
+}
 
-  // Each grid value on its own first, so that the message names the list it came from.
+// Each grid value on its own first, so that the message names the list it came from.
+void checkGridValues(const CampaignSpec& c, const std::string& src) {
   for (double d : c.aspect_ratios) {
     try { SceneConfig().set("particles.aspect_ratio=" + tomlReal(d)); }
     catch (const ConfigError& e) { throw ConfigError(src + ": campaign.aspect_ratios: " + reason(e)); }
@@ -262,22 +253,45 @@ CampaignSpec parseCampaign(const std::string& text, const std::string& src) {
     try { SceneConfig().set("model.bond_number=" + tomlReal(bo)); }
     catch (const ConfigError& e) { throw ConfigError(src + ": campaign.bond_numbers: " + reason(e)); }
   }
+}
 
-  if (const toml::table* st = root["scene"].as_table()) {
-    std::vector<std::pair<std::string, std::string>> keys;
-    flattenScene(*st, "", src, keys);
-    for (const auto& [key, value] : keys) {
-      const auto g = gridKeys().find(key);
-      if (g != gridKeys().end())
-        throw ConfigError(src + ": [scene] " + key + ": set by " + g->second + ", not in [scene]");
-      const std::string a = key + "=" + value;
-      try { SceneConfig().set(a); }
-      catch (const ConfigError& e) { throw ConfigError(src + ": [scene] " + reason(e)); }
-      c.scene_sets.push_back(a);
-    }
+// campaign.average_seconds: "auto" (the default) or seconds of time averaging.
+void readAveraging(const toml::table& ct, const std::string& src, CampaignAveraging& average) {
+  if (const toml::node* n = ct.get("average_seconds"); n && n->is_string()) {
+    if (n->value<std::string>().value() != "auto")
+      throw ConfigError(src + ": campaign.average_seconds = " + show(*n) +
+                        ": must be \"auto\" or a number of seconds >= 0 (time averaging of each final state "
+                        "before its stress analysis; 0: none)");
+  } else if (n) {
+    average.automatic = false;
+    average.seconds = realKey(ct, "average_seconds", 0.0, 0.0, kMaxRequestedAveragingSeconds, src,
+                              "\"auto\" or seconds of time averaging of each final state before its "
+                              "stress analysis; 0: none");
   }
+}
 
-  // Cross-key checks (a box narrower than a rod, ...) for every point of the grid.
+// [scene] as `--set` arguments, each checked alone; the grid's own keys are refused.
+std::vector<std::string> sceneSets(const toml::table& root, const std::string& src) {
+  std::vector<std::string> sets;
+  const toml::table* st = root["scene"].as_table();
+  if (!st) return sets;
+  std::vector<std::pair<std::string, std::string>> keys;
+  flattenScene(*st, "", src, keys);
+  for (const auto& [key, value] : keys) {
+    const auto g = gridKeys().find(key);
+    if (g != gridKeys().end())
+      throw ConfigError(src + ": [scene] " + key + ": set by " + g->second + ", not in [scene]");
+    const std::string a = key + "=" + value;
+    try { SceneConfig().set(a); }
+    catch (const ConfigError& e) { throw ConfigError(src + ": [scene] " + reason(e)); }
+    sets.push_back(a);
+  }
+  return sets;
+}
+
+// Cross-key checks (a box narrower than a rod, ...) for every point of the grid, and a folder
+// name of its own for every run.
+void checkGridPoints(const CampaignSpec& c, const std::string& src) {
   std::set<std::string> names;
   for (double d : c.aspect_ratios)
     for (double bo : c.bond_numbers) {
@@ -290,6 +304,24 @@ CampaignSpec parseCampaign(const std::string& text, const std::string& src) {
           throw ConfigError(src + ": two grid points share the folder name " + runName(d, bo, s) +
                             " (values too close); make them differ in the first 10 digits");
     }
+}
+
+}  // namespace
+
+CampaignSpec parseCampaign(const std::string& text, const std::string& src) {
+  const toml::table root = parseToml(text, src);
+  const toml::table& ct = campaignTable(root, src);
+  CampaignSpec c;
+  c.source = src;
+  c.out = textKey(ct, "out", src, true, "");
+  c.name = textKey(ct, "name", src, false, fs::path(src).stem().string());
+  readGrid(ct, src, c);
+  c.parallel_runs = intKey(ct, "parallel_runs", 1, 1, 256, src, "runs at once, each a separate process");
+  c.threads_per_run = intKey(ct, "threads_per_run", 1, 0, 4096, src, "worker threads of each run; 0: all cores");
+  readAveraging(ct, src, c.average);
+  checkGridValues(c, src);
+  c.scene_sets = sceneSets(root, src);
+  checkGridPoints(c, src);
   return c;
 }
 

@@ -6,6 +6,7 @@
 #include <cereal/archives/portable_binary.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "durable_file.hpp"
@@ -130,141 +131,177 @@ void writeCheckpoint(const std::string& path, const World& w, const RunProgress&
 
 namespace {
 
+// The cereal part: parameters, shapes, clocks and the run's progress, format 1 first and what
+// later formats added after it.
+std::string objectGraph(const World& w, const RunProgress& progress) {
+  std::ostringstream graph(std::ios::binary);
+  {
+    cereal::PortableBinaryOutputArchive ar(graph);
+    ar(w.params, w.integrator, w.gear_c0, w.shapes, w.particles.first_mobile, w.step, w.time, progress);
+    RunProgress copy = progress;
+    serializeFormat2(ar, copy);
+    serializeFormat3(ar, copy);
+  }
+  return graph.str();
+}
+
+void writeParticles(Writer& out, const ParticleStore& p) {
+  out.put(cs::kParticleId, p.id);
+  out.put(cs::kParticleShape, p.shape);
+  out.put(cs::kParticleInvMass, p.inv_mass);
+  out.put(cs::kParticleInvInertia, p.inv_inertia);
+  out.put(cs::kParticleMass, p.mass);
+  out.put(cs::kParticleX, joinColumns(p.x), p.x[0].size());
+  out.put(cs::kParticleY, joinColumns(p.y), p.y[0].size());
+  out.put(cs::kParticleTheta, joinColumns(p.th), p.th[0].size());
+  out.put(cs::kParticleContactCount, p.contact_count);
+  out.put(cs::kParticleIndexOfId, identityIndexOfId(p));
+}
+
+// Keys and particle pairs as their own datasets, the rest as rows of kValuesPerContact reals.
+void writeContacts(Writer& out, const std::vector<Contact>& contacts) {
+  const std::size_t m = contacts.size();
+  std::vector<std::uint64_t> key(m);
+  std::vector<std::int32_t> a(m), b(m);
+  std::vector<double> values(kValuesPerContact * m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const Contact& ct = contacts[k];
+    key[k] = ct.key;
+    a[k] = ct.a;
+    b[k] = ct.b;
+    const double v[kValuesPerContact] = {ct.nx, ct.ny, ct.px, ct.py, ct.delta, ct.xi_x,
+                                      ct.xi_y, ct.fx, ct.fy, ct.tau_a, ct.tau_b};
+    std::copy(v, v + kValuesPerContact, values.begin() + kValuesPerContact * k);
+  }
+  out.put(cs::kContactKey, key);
+  out.put(cs::kContactA, a);
+  out.put(cs::kContactB, b);
+  out.put(cs::kContactValues, values, kValuesPerContact);
+}
+
+// The root attributes; the checksum covers the datasets (hashed as written) and the scene.
+void writeAttributes(h5::File& f, const World& w, const RunProgress& progress, const std::string& scene_toml,
+                     Hash64& hash) {
+  f.setAttribute(cs::kRoot, cs::kFormat, std::string(cs::kFormatName));
+  f.setAttribute(cs::kRoot, cs::kFormatVersion, kCheckpointFormat);
+  f.setAttribute(cs::kRoot, cs::kRodsVersion, std::string(kRodsVersion));
+  f.setAttribute(cs::kRoot, cs::kRunId, progress.run_id);
+  f.setAttribute(cs::kRoot, cs::kStep, static_cast<std::int64_t>(w.step));
+  f.setAttribute(cs::kRoot, cs::kTime, w.time);
+  f.setAttribute(cs::kRoot, cs::kParticles, static_cast<std::int64_t>(w.particles.size()));
+  f.setAttribute(cs::kRoot, cs::kContacts, static_cast<std::int64_t>(w.contacts.size()));
+  f.setAttribute(cs::kRoot, cs::kSceneToml, scene_toml);
+  f.setAttribute(cs::kRoot, cs::kStateHash, hex64(stateHash(w)));
+  hash.bytes(scene_toml.data(), scene_toml.size());
+  f.setAttribute(cs::kRoot, cs::kChecksum, hex64(hash.finish()));
+}
+
 void writeCheckpointFile(const std::string& tmp, const World& w, const RunProgress& progress,
                          const std::string& scene_toml, const CheckpointHooks& hooks) {
-  const ParticleStore& p = w.particles;
   Hash64 hash;
-  {
-    h5::File f(tmp, h5::File::Create);
-    std::ostringstream graph(std::ios::binary);
-    {
-      cereal::PortableBinaryOutputArchive ar(graph);
-      ar(w.params, w.integrator, w.gear_c0, w.shapes, p.first_mobile, w.step, w.time, progress);
-      RunProgress copy = progress;
-      serializeFormat2(ar, copy);
-      serializeFormat3(ar, copy);
-    }
-    const std::string g = graph.str();
-    Writer out{f, hash};
-    out.put(cs::kObjectGraph, std::vector<std::uint8_t>(g.begin(), g.end()));
-    out.put(cs::kParticleId, p.id);
-    out.put(cs::kParticleShape, p.shape);
-    out.put(cs::kParticleInvMass, p.inv_mass);
-    out.put(cs::kParticleInvInertia, p.inv_inertia);
-    out.put(cs::kParticleMass, p.mass);
-    out.put(cs::kParticleX, joinColumns(p.x), p.x[0].size());
-    out.put(cs::kParticleY, joinColumns(p.y), p.y[0].size());
-    out.put(cs::kParticleTheta, joinColumns(p.th), p.th[0].size());
-    out.put(cs::kParticleContactCount, p.contact_count);
-    out.put(cs::kParticleIndexOfId, identityIndexOfId(p));
-    const std::size_t m = w.contacts.size();
-    std::vector<std::uint64_t> key(m);
-    std::vector<std::int32_t> a(m), b(m);
-    std::vector<double> values(kValuesPerContact * m);
-    for (std::size_t k = 0; k < m; ++k) {
-      const Contact& ct = w.contacts[k];
-      key[k] = ct.key;
-      a[k] = ct.a;
-      b[k] = ct.b;
-      const double v[kValuesPerContact] = {ct.nx, ct.ny, ct.px, ct.py, ct.delta, ct.xi_x,
-                                        ct.xi_y, ct.fx, ct.fy, ct.tau_a, ct.tau_b};
-      std::copy(v, v + kValuesPerContact, values.begin() + kValuesPerContact * k);
-    }
-    out.put(cs::kContactKey, key);
-    out.put(cs::kContactA, a);
-    out.put(cs::kContactB, b);
-    out.put(cs::kContactValues, values, kValuesPerContact);
-    f.setAttribute(cs::kRoot, cs::kFormat, std::string(cs::kFormatName));
-    f.setAttribute(cs::kRoot, cs::kFormatVersion, kCheckpointFormat);
-    f.setAttribute(cs::kRoot, cs::kRodsVersion, std::string(kRodsVersion));
-    f.setAttribute(cs::kRoot, cs::kRunId, progress.run_id);
-    f.setAttribute(cs::kRoot, cs::kStep, static_cast<std::int64_t>(w.step));
-    f.setAttribute(cs::kRoot, cs::kTime, w.time);
-    f.setAttribute(cs::kRoot, cs::kParticles, static_cast<std::int64_t>(p.size()));
-    f.setAttribute(cs::kRoot, cs::kContacts, static_cast<std::int64_t>(m));
-    f.setAttribute(cs::kRoot, cs::kSceneToml, scene_toml);
-    f.setAttribute(cs::kRoot, cs::kStateHash, hex64(stateHash(w)));
-    hash.bytes(scene_toml.data(), scene_toml.size());
-    f.setAttribute(cs::kRoot, cs::kChecksum, hex64(hash.finish()));
-    if (hooks.before_close) hooks.before_close();
-    f.close();
+  h5::File f(tmp, h5::File::Create);
+  Writer out{f, hash};
+  const std::string g = objectGraph(w, progress);
+  out.put(cs::kObjectGraph, std::vector<std::uint8_t>(g.begin(), g.end()));
+  writeParticles(out, w.particles);
+  writeContacts(out, w.contacts);
+  writeAttributes(f, w, progress, scene_toml, hash);
+  if (hooks.before_close) hooks.before_close();
+  f.close();
+}
+
+CheckpointError problemWith(const std::string& path, const std::string& problem) {
+  return CheckpointError("checkpoint '" + path + "': " + problem);
+}
+
+// The file opened, checked to be a rods checkpoint of a format this rods reads; returns the format.
+std::int64_t openCheckpoint(const std::string& path, std::unique_ptr<h5::File>& file) {
+  if (!std::filesystem::is_regular_file(path)) throw problemWith(path, "no such file");
+  try {
+    file = std::make_unique<h5::File>(path, h5::File::ReadOnly);
+  } catch (const std::exception&) {
+    throw problemWith(path, "not a readable HDF5 file (truncated or damaged)");
   }
+  const h5::File& f = *file;
+  bool ours = false;
+  try {
+    ours = f.exists(cs::kObjectGraph) && f.attributeText(cs::kRoot, cs::kFormat) == cs::kFormatName;
+  } catch (const std::exception&) {
+    // an HDF5 file without our attributes: not ours either
+  }
+  if (!ours) throw problemWith(path, "not a rods checkpoint");
+  const std::int64_t version = f.attributeInt(cs::kRoot, cs::kFormatVersion);
+  if (version < 1 || version > kCheckpointFormat)
+    throw problemWith(path, "format version " + std::to_string(version) + ", this rods (" + kRodsVersion +
+                                ") reads versions 1 to " + std::to_string(kCheckpointFormat));
+  return version;
+}
+
+// What formats before 3 lack is set as they behaved.
+void readObjectGraph(Reader& in, std::int64_t version, Checkpoint& c) {
+  const std::vector<std::uint8_t> g = in.get<std::uint8_t>(cs::kObjectGraph, in.f.length(cs::kObjectGraph));
+  World& w = c.world;
+  std::istringstream graph(std::string(g.begin(), g.end()), std::ios::binary);
+  cereal::PortableBinaryInputArchive ar(graph);
+  ar(w.params, w.integrator, w.gear_c0, w.shapes, w.particles.first_mobile, w.step, w.time, c.progress);
+  if (version >= 2) serializeFormat2(ar, c.progress);
+  else c.progress.landed_time = c.progress.feed_end_time;  // format 1: the clock started at the last insertion
+  if (version >= 3) serializeFormat3(ar, c.progress);
+  else c.progress.last_insertion_time = w.time;  // formats 1-2: the stall guard's clock starts here
+}
+
+void readParticles(Reader& in, std::size_t n, ParticleStore& p) {
+  p.id = in.get<std::uint32_t>(cs::kParticleId, n);
+  p.shape = in.get<std::uint32_t>(cs::kParticleShape, n);
+  p.inv_mass = in.get<double>(cs::kParticleInvMass, n);
+  p.inv_inertia = in.get<double>(cs::kParticleInvInertia, n);
+  p.mass = in.get<double>(cs::kParticleMass, n);
+  splitColumns(in.get<double>(cs::kParticleX, kGearOrder * n), n, p.x);
+  splitColumns(in.get<double>(cs::kParticleY, kGearOrder * n), n, p.y);
+  splitColumns(in.get<double>(cs::kParticleTheta, kGearOrder * n), n, p.th);
+  p.contact_count = in.get<std::uint16_t>(cs::kParticleContactCount, n);
+  requireIdsAreIndices(p, in.get<std::int32_t>(cs::kParticleIndexOfId, in.f.length(cs::kParticleIndexOfId)));
+  const std::vector<double> forces(n, 0.0);  // recomputed by the first step
+  p.fx = p.fy = p.tau = forces;
+}
+
+std::vector<Contact> readContacts(Reader& in, std::size_t m) {
+  const auto key = in.get<std::uint64_t>(cs::kContactKey, m);
+  const auto a = in.get<std::int32_t>(cs::kContactA, m);
+  const auto b = in.get<std::int32_t>(cs::kContactB, m);
+  const auto values = in.get<double>(cs::kContactValues, kValuesPerContact * m);
+  std::vector<Contact> contacts(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const double* v = values.data() + kValuesPerContact * k;
+    contacts[k] = Contact{key[k], a[k], b[k], v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
+  }
+  return contacts;
 }
 
 }  // namespace
 
 Checkpoint readCheckpoint(const std::string& path) {
-  const auto fail = [&](const std::string& problem) -> CheckpointError {
-    return CheckpointError("checkpoint '" + path + "': " + problem);
-  };
-  if (!std::filesystem::is_regular_file(path)) throw fail("no such file");
   std::unique_ptr<h5::File> file;
-  try {
-    file = std::make_unique<h5::File>(path, h5::File::ReadOnly);
-  } catch (const std::exception&) {
-    throw fail("not a readable HDF5 file (truncated or damaged)");
-  }
+  const std::int64_t version = openCheckpoint(path, file);
   const h5::File& f = *file;
   Checkpoint c;
-  try {
-    if (!f.exists(cs::kObjectGraph) || f.attributeText(cs::kRoot, cs::kFormat) != cs::kFormatName)
-      throw fail("not a rods checkpoint");
-  } catch (const CheckpointError&) {
-    throw;
-  } catch (const std::exception&) {
-    throw fail("not a rods checkpoint");
-  }
-  const std::int64_t version = f.attributeInt(cs::kRoot, cs::kFormatVersion);
-  if (version < 1 || version > kCheckpointFormat)
-    throw fail("format version " + std::to_string(version) + ", this rods (" + kRodsVersion +
-               ") reads versions 1 to " + std::to_string(kCheckpointFormat));
   Hash64 hash;
   try {
     Reader in{f, hash};
-    const std::vector<std::uint8_t> g = in.get<std::uint8_t>(cs::kObjectGraph, f.length(cs::kObjectGraph));
-    World& w = c.world;
-    ParticleStore& p = w.particles;
-    {
-      std::istringstream graph(std::string(g.begin(), g.end()), std::ios::binary);
-      cereal::PortableBinaryInputArchive ar(graph);
-      ar(w.params, w.integrator, w.gear_c0, w.shapes, p.first_mobile, w.step, w.time, c.progress);
-      if (version >= 2) serializeFormat2(ar, c.progress);
-      else c.progress.landed_time = c.progress.feed_end_time;  // format 1: the clock started at the last insertion
-      if (version >= 3) serializeFormat3(ar, c.progress);
-      else c.progress.last_insertion_time = w.time;  // formats 1-2: the stall guard's clock starts here
-    }
+    readObjectGraph(in, version, c);
     const auto n = static_cast<std::size_t>(f.attributeInt(cs::kRoot, cs::kParticles));
     const auto m = static_cast<std::size_t>(f.attributeInt(cs::kRoot, cs::kContacts));
-    p.id = in.get<std::uint32_t>(cs::kParticleId, n);
-    p.shape = in.get<std::uint32_t>(cs::kParticleShape, n);
-    p.inv_mass = in.get<double>(cs::kParticleInvMass, n);
-    p.inv_inertia = in.get<double>(cs::kParticleInvInertia, n);
-    p.mass = in.get<double>(cs::kParticleMass, n);
-    splitColumns(in.get<double>(cs::kParticleX, kGearOrder * n), n, p.x);
-    splitColumns(in.get<double>(cs::kParticleY, kGearOrder * n), n, p.y);
-    splitColumns(in.get<double>(cs::kParticleTheta, kGearOrder * n), n, p.th);
-    p.contact_count = in.get<std::uint16_t>(cs::kParticleContactCount, n);
-    requireIdsAreIndices(p, in.get<std::int32_t>(cs::kParticleIndexOfId, f.length(cs::kParticleIndexOfId)));
-    const auto key = in.get<std::uint64_t>(cs::kContactKey, m);
-    const auto a = in.get<std::int32_t>(cs::kContactA, m);
-    const auto b = in.get<std::int32_t>(cs::kContactB, m);
-    const auto values = in.get<double>(cs::kContactValues, kValuesPerContact * m);
-    w.contacts.resize(m);
-    for (std::size_t k = 0; k < m; ++k) {
-      const double* v = values.data() + kValuesPerContact * k;
-      w.contacts[k] = Contact{key[k], a[k], b[k], v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
-    }
-    const std::vector<double> forces(n, 0.0);
-    p.fx = p.fy = p.tau = forces;
+    readParticles(in, n, c.world.particles);
+    c.world.contacts = readContacts(in, m);
     c.scene_toml = f.attributeText(cs::kRoot, cs::kSceneToml);
     hash.bytes(c.scene_toml.data(), c.scene_toml.size());
   } catch (const std::exception& e) {
-    throw fail(std::string("damaged: ") + e.what());
+    throw problemWith(path, std::string("damaged: ") + e.what());
   }
   const std::string stored = f.attributeText(cs::kRoot, cs::kChecksum);
   if (stored != hex64(hash.finish()))
-    throw fail("checksum mismatch (stored " + stored + ", content hashes to " + hex64(hash.finish()) +
-               "): the file is damaged");
+    throw problemWith(path, "checksum mismatch (stored " + stored + ", content hashes to " + hex64(hash.finish()) +
+                                "): the file is damaged");
   return c;
 }
 

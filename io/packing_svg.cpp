@@ -126,21 +126,31 @@ struct Box {
   }
 };
 
-}  // namespace
+// Where the picture lies in world coordinates and the sizes of its parts. SVG y runs down: world
+// y maps to -y, so the frame spans [-y1, -y0], with the title band above it and the legend below.
+struct Layout {
+  double grain = 1.0;      // the unit w: the margins and the pixel scale
+  double x0 = 0, y0 = 0;   // the frame's lower left corner, one grain outside the container
+  double y1 = 0;           // its top
+  double width = 0;
+  double scale = 1.0;      // pixels per length unit
+  double font = 1.0;
+  double top = 0;          // of the whole picture, title included
+  double total_h = 0;      // frame, title and legend
+};
 
-void writePackingSvg(const World& w, const std::string& path, const SvgOptions& o) {
-  if (!(o.pixels_per_width > 0) || !std::isfinite(o.pixels_per_width))
-    throw std::invalid_argument("writePackingSvg: pixels_per_width must be finite and > 0");
+// The largest mobile diameter is the paper's unit w (1 for makeRod's default).
+double grainWidth(const World& w) {
+  const ParticleStore& p = w.particles;
+  double grain = 0;
+  for (int i = p.first_mobile; i < p.size(); ++i) grain = std::max(grain, 2 * w.shapes[p.shape[i]].radius);
+  return grain > 0 ? grain : 1.0;
+}
+
+// Frame the container, not loose grains above it; without walls frame everything.
+Box frameBox(const World& w, double grain) {
   const ParticleStore& p = w.particles;
   const int n = p.size();
-
-  // Grain width sets the margin and the pixel scale; the largest mobile diameter is the
-  // paper's unit w (1 for makeRod's default).
-  double grain = 0;
-  for (int i = p.first_mobile; i < n; ++i) grain = std::max(grain, 2 * w.shapes[p.shape[i]].radius);
-  if (!(grain > 0)) grain = 1.0;
-
-  // Frame the container, not loose grains above it; without walls frame everything.
   std::vector<Vec2> verts;
   Box box;
   const int frame_end = p.first_mobile > 0 ? p.first_mobile : n;
@@ -160,33 +170,43 @@ void writePackingSvg(const World& w, const std::string& path, const SvgOptions& 
     }
     box.y1 = std::min(box.y1, top + 2 * grain);
   }
+  return box;
+}
 
-  const double x0 = box.x0 - grain, x1 = box.x1 + grain;
-  const double y0 = box.y0 - grain, y1 = box.y1 + grain;
-  const double width = x1 - x0, height = y1 - y0;
-  const double scale = o.pixels_per_width / grain;  // pixels per length unit
+Layout layoutOf(const World& w, const SvgOptions& o) {
+  Layout l;
+  l.grain = grainWidth(w);
+  const Box box = frameBox(w, l.grain);
+  l.x0 = box.x0 - l.grain;
+  l.y0 = box.y0 - l.grain;
+  const double x1 = box.x1 + l.grain;
+  l.y1 = box.y1 + l.grain;
+  l.width = x1 - l.x0;
+  const double height = l.y1 - l.y0;
+  l.scale = o.pixels_per_width / l.grain;
   // Text stays readable (>= 12 px) on small pictures and grows with big ones.
-  const double font = std::max(12.0 / scale, 0.02 * width);
-  const double title_band = o.title.empty() ? 0.0 : 2.0 * font;
-  const double legend_band = 3.4 * font;
-  // SVG y runs down: world y maps to -y, so the picture spans [-y1, -y0].
-  const double top = -y1 - title_band;
-  const double total_h = height + title_band + legend_band;
+  l.font = std::max(12.0 / l.scale, 0.02 * l.width);
+  const double title_band = o.title.empty() ? 0.0 : 2.0 * l.font;
+  const double legend_band = 3.4 * l.font;
+  l.top = -l.y1 - title_band;
+  l.total_h = height + title_band + legend_band;
+  return l;
+}
 
-  std::string out;
-  out.reserve(static_cast<std::size_t>(n) * 96 + 2048);
+// The <svg> element's opening, the legend's hue gradient and the white background.
+void appendHeader(std::string& out, const Layout& l) {
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\"";
-  appendAttr(out, "width", width * scale);
-  appendAttr(out, "height", total_h * scale);
+  appendAttr(out, "width", l.width * l.scale);
+  appendAttr(out, "height", l.total_h * l.scale);
   out += " viewBox=\"";
-  appendNum(out, x0);
+  appendNum(out, l.x0);
   out += ' ';
-  appendNum(out, top);
+  appendNum(out, l.top);
   out += ' ';
-  appendNum(out, width);
+  appendNum(out, l.width);
   out += ' ';
-  appendNum(out, total_h);
+  appendNum(out, l.total_h);
   out += "\">\n";
   out += "<defs><linearGradient id=\"orientation-hue\" x1=\"0\" y1=\"0\" x2=\"1\" y2=\"0\">";
   // HSL to RGB is linear in hue within each 60-degree sector, so 7 stops are exact.
@@ -196,11 +216,16 @@ void writePackingSvg(const World& w, const std::string& path, const SvgOptions& 
     out += "\" stop-color=\"" + hslColor(60.0 * k, kLightness) + "\"/>";
   }
   out += "</linearGradient></defs>\n";
-  appendRect(out, x0, top, width, total_h);
+  appendRect(out, l.x0, l.top, l.width, l.total_h);
   out += " fill=\"white\"/>\n";
+}
 
+// The walls (gray, optional) and the mobile particles (by orientation) in a y-flipped group.
+void appendParticles(std::string& out, const World& w, bool draw_walls) {
+  const ParticleStore& p = w.particles;
+  std::vector<Vec2> verts;
   out += "<g transform=\"scale(1,-1)\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n";
-  if (o.draw_walls && p.first_mobile > 0) {
+  if (draw_walls && p.first_mobile > 0) {
     out += "<g id=\"walls\">\n";
     const std::string gray = "#808080";
     for (int i = 0; i < p.first_mobile; ++i) {
@@ -210,34 +235,36 @@ void writePackingSvg(const World& w, const std::string& path, const SvgOptions& 
     out += "</g>\n";
   }
   out += "<g id=\"particles\">\n";
-  for (int i = p.first_mobile; i < n; ++i) {
+  for (int i = p.first_mobile; i < p.size(); ++i) {
     worldVertices(w, i, verts);
     appendParticle(out, verts, w.shapes[p.shape[i]].radius, orientationColor(p.angle(i)));
   }
   out += "</g>\n</g>\n";
+}
 
-  if (!o.title.empty()) {
-    out += "<text";
-    appendAttr(out, "x", x0 + 0.5 * width);
-    appendAttr(out, "y", -y1 - 0.5 * font);
-    appendAttr(out, "font-size", font);
-    out += " font-family=\"sans-serif\" text-anchor=\"middle\">";
-    appendXmlEscaped(out, o.title);
-    out += "</text>\n";
-  }
+void appendTitle(std::string& out, const Layout& l, const std::string& title) {
+  out += "<text";
+  appendAttr(out, "x", l.x0 + 0.5 * l.width);
+  appendAttr(out, "y", -l.y1 - 0.5 * l.font);
+  appendAttr(out, "font-size", l.font);
+  out += " font-family=\"sans-serif\" text-anchor=\"middle\">";
+  appendXmlEscaped(out, title);
+  out += "</text>\n";
+}
 
-  // Legend below the picture: hue bar over [0, pi) with its end values and caption.
-  const double bar_x = x0 + grain;
-  const double bar_w = std::min(width - 2 * grain, std::max(0.4 * width, 12 * font));
-  const double bar_y = -y0 + 0.4 * font;
+// Below the picture: a hue bar over [0, pi) with its end values and caption.
+void appendLegend(std::string& out, const Layout& l) {
+  const double bar_x = l.x0 + l.grain;
+  const double bar_w = std::min(l.width - 2 * l.grain, std::max(0.4 * l.width, 12 * l.font));
+  const double bar_y = -l.y0 + 0.4 * l.font;
   out += "<g id=\"legend\" font-family=\"sans-serif\"";
-  appendAttr(out, "font-size", font);
+  appendAttr(out, "font-size", l.font);
   out += ">\n";
-  appendRect(out, bar_x, bar_y, bar_w, font);
+  appendRect(out, bar_x, bar_y, bar_w, l.font);
   out += " fill=\"url(#orientation-hue)\" stroke=\"black\"";
-  appendAttr(out, "stroke-width", 0.05 * font);
+  appendAttr(out, "stroke-width", 0.05 * l.font);
   out += "/>\n";
-  const double label_y = bar_y + 2.2 * font;
+  const double label_y = bar_y + 2.2 * l.font;
   out += "<text";
   appendAttr(out, "x", bar_x);
   appendAttr(out, "y", label_y);
@@ -248,12 +275,29 @@ void writePackingSvg(const World& w, const std::string& path, const SvgOptions& 
   appendAttr(out, "x", bar_x + bar_w);
   appendAttr(out, "y", label_y);
   out += " text-anchor=\"end\">&#960;</text>\n</g>\n</svg>\n";
+}
 
+void writeText(const std::string& path, const std::string& text) {
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file) throw std::runtime_error("writePackingSvg: cannot open " + path + " for writing");
-  file.write(out.data(), static_cast<std::streamsize>(out.size()));
+  file.write(text.data(), static_cast<std::streamsize>(text.size()));
   file.close();
   if (!file) throw std::runtime_error("writePackingSvg: failed writing " + path);
+}
+
+}  // namespace
+
+void writePackingSvg(const World& w, const std::string& path, const SvgOptions& o) {
+  if (!(o.pixels_per_width > 0) || !std::isfinite(o.pixels_per_width))
+    throw std::invalid_argument("writePackingSvg: pixels_per_width must be finite and > 0");
+  const Layout l = layoutOf(w, o);
+  std::string out;
+  out.reserve(static_cast<std::size_t>(w.particles.size()) * 96 + 2048);
+  appendHeader(out, l);
+  appendParticles(out, w, o.draw_walls);
+  if (!o.title.empty()) appendTitle(out, l, o.title);
+  appendLegend(out, l);
+  writeText(path, out);
 }
 
 }  // namespace rods

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <iterator>
 #include <stdexcept>
+#include <utility>
 
 #include "contact_network.hpp"
 #include "core_geometry.hpp"
@@ -99,6 +100,105 @@ std::string unusedName(const std::string& base) {
   }
 }
 
+namespace {
+
+// What a rebuild copied, and what it could not (empty: all of it).
+struct ResumeCopy {
+  std::size_t snapshots = 0;
+  bool series = false;
+  std::string lost;
+};
+
+// Snapshots in order up to the first damaged one (it and those after are lost); an error of the
+// disk, not the old file, is thrown: then nothing is replaced.
+void copySnapshots(const h5::File& old, h5::File& fresh, std::size_t snapshots, ResumeCopy& copy) {
+  for (std::size_t k = 0; k < snapshots && copy.lost.empty(); ++k) {
+    char number[32];
+    std::snprintf(number, sizeof number, "%06zu", k);
+    const std::string name = schemaPath(rs::kSnapshots, number);
+    try {
+      fresh.copyFrom(old, name);
+      ++copy.snapshots;
+    } catch (const h5::WriteError&) {
+      throw;
+    } catch (const std::exception& e) {
+      copy.lost = "snapshots from " + name + " on (" + e.what() + ")";
+      if (fresh.exists(name)) fresh.remove(name);  // the part copied before the damage
+    }
+  }
+}
+
+// The first `rows` rows of each series column the old file has; throws if one is short or damaged.
+std::vector<std::pair<const char*, std::vector<double>>> seriesRows(const h5::File& old, std::size_t rows) {
+  std::vector<const char*> names;
+  for (std::size_t k = 0; k < std::size(kSeriesColumns); ++k)
+    if (k < kBaseSeries || old.exists(schemaPath(rs::kSeries, kSeriesColumns[k]))) names.push_back(kSeriesColumns[k]);
+  std::vector<std::pair<const char*, std::vector<double>>> columns;
+  for (const char* s : names) {
+    std::vector<double> v = old.readReal(schemaPath(rs::kSeries, s));
+    if (v.size() < rows) throw std::runtime_error("only " + std::to_string(v.size()) + " rows of " + s);
+    v.resize(rows);
+    columns.emplace_back(s, std::move(v));
+  }
+  return columns;
+}
+
+// Writes the cut-back copy at `tmp`: the root attributes, the scene, the snapshots and series rows.
+ResumeCopy writeResumeCopy(const std::string& path, const std::string& tmp, std::size_t series_rows,
+                           std::size_t snapshots) {
+  std::unique_ptr<const h5::File> old;
+  try {
+    old = std::make_unique<const h5::File>(path, h5::File::ReadOnly);
+  } catch (const std::exception& e) {
+    throw RunFileUnreadable(e.what());
+  }
+  h5::File fresh(tmp, h5::File::Create);
+  for (const char* a : {rs::kProgram, rs::kVersion, rs::kCreated, rs::kRunId})
+    fresh.setAttribute(rs::kRoot, a, old->attributeText(rs::kRoot, a));
+  fresh.createGroup(rs::kSeries);
+  fresh.createGroup(rs::kSnapshots);
+  fresh.copyFrom(*old, rs::kScene);
+  ResumeCopy copy;
+  copySnapshots(*old, fresh, snapshots, copy);
+  std::vector<std::pair<const char*, std::vector<double>>> columns;
+  try {
+    columns = seriesRows(*old, series_rows);
+    copy.series = true;
+  } catch (const std::exception& e) {
+    copy.lost += (copy.lost.empty() ? "" : "; ") + std::string("the time series (") + e.what() + ")";
+  }
+  // Writing the copy is not allowed to fail: a failure here is the disk, not the old file.
+  for (const auto& [name, column] : columns) fresh.appendReal(schemaPath(rs::kSeries, name), column);
+  fresh.close();
+  return copy;
+}
+
+// The copy, reopened, holds what was written.
+void checkResumeCopy(const std::string& tmp, const ResumeCopy& copy, std::size_t series_rows) {
+  const h5::File check(tmp, h5::File::ReadOnly);
+  const std::string time = schemaPath(rs::kSeries, rs::kSeriesTime);
+  const std::size_t rows = check.exists(time) ? check.length(time) : 0;
+  const std::size_t snaps = check.children(rs::kSnapshots).size();
+  if (snaps != copy.snapshots || (copy.series && rows != series_rows))
+    throw std::runtime_error("the rebuilt copy " + tmp + " holds " + std::to_string(rows) + " series rows and " +
+                             std::to_string(snaps) + " snapshots where " + std::to_string(series_rows) + " and " +
+                             std::to_string(copy.snapshots) + " were written");
+}
+
+// Keeps what a damaged file holds under a name of its own (a second name for the old file, which
+// takes no room); without it the old file is not replaced. Returns that name.
+std::string keepDamaged(const std::string& path) {
+  const std::string kept = unusedName(path + ".damaged");
+  std::error_code ec;
+  std::filesystem::create_hard_link(path, kept, ec);
+  if (ec)
+    throw std::runtime_error("cannot keep the damaged run file " + path + " as " + kept + " (" + ec.message() +
+                             "), so it is not replaced; copy it aside and resume again");
+  return kept;
+}
+
+}  // namespace
+
 std::string RunFile::rebuildForResume(const std::string& path, std::size_t series_rows, std::size_t snapshots) {
   namespace fs = std::filesystem;
   const std::string tmp = path + ".rebuild";
@@ -106,77 +206,10 @@ std::string RunFile::rebuildForResume(const std::string& path, std::size_t serie
   fs::remove(tmp, ec);  // left by a killed rebuild (the caller holds the run folder's lock)
   std::string lost;
   try {
-    std::size_t copied_snapshots = 0;
-    bool series_copied = false;
-    {
-      std::unique_ptr<const h5::File> old;
-      try {
-        old = std::make_unique<const h5::File>(path, h5::File::ReadOnly);
-      } catch (const std::exception& e) {
-        throw RunFileUnreadable(e.what());
-      }
-      h5::File fresh(tmp, h5::File::Create);
-      for (const char* a : {rs::kProgram, rs::kVersion, rs::kCreated, rs::kRunId})
-        fresh.setAttribute(rs::kRoot, a, old->attributeText(rs::kRoot, a));
-      fresh.createGroup(rs::kSeries);
-      fresh.createGroup(rs::kSnapshots);
-      fresh.copyFrom(*old, rs::kScene);
-      for (std::size_t k = 0; k < snapshots && lost.empty(); ++k) {
-        char number[32];
-        std::snprintf(number, sizeof number, "%06zu", k);
-        const std::string name = schemaPath(rs::kSnapshots, number);
-        try {
-          fresh.copyFrom(*old, name);
-          ++copied_snapshots;
-        } catch (const h5::WriteError&) {
-          throw;  // the disk, not the old file: nothing is replaced
-        } catch (const std::exception& e) {
-          lost = "snapshots from " + name + " on (" + e.what() + ")";
-          if (fresh.exists(name)) fresh.remove(name);  // the part copied before the damage
-        }
-      }
-      std::vector<std::vector<double>> columns;
-      std::vector<const char*> names;
-      series_copied = true;
-      try {
-        for (std::size_t k = 0; k < std::size(kSeriesColumns); ++k)
-          if (k < kBaseSeries || old->exists(schemaPath(rs::kSeries, kSeriesColumns[k])))
-            names.push_back(kSeriesColumns[k]);
-        for (const char* s : names) {
-          std::vector<double> v = old->readReal(schemaPath(rs::kSeries, s));
-          if (v.size() < series_rows) throw std::runtime_error("only " + std::to_string(v.size()) + " rows of " + s);
-          v.resize(series_rows);
-          columns.push_back(std::move(v));
-        }
-      } catch (const std::exception& e) {
-        lost += (lost.empty() ? "" : "; ") + std::string("the time series (") + e.what() + ")";
-        columns.clear();
-        series_copied = false;
-      }
-      // Writing the copy is not allowed to fail: a failure here is the disk, not the old file.
-      for (std::size_t k = 0; k < columns.size(); ++k) fresh.appendReal(schemaPath(rs::kSeries, names[k]), columns[k]);
-      fresh.close();
-    }
-    {
-      const h5::File check(tmp, h5::File::ReadOnly);
-      const std::string time = schemaPath(rs::kSeries, rs::kSeriesTime);
-      const std::size_t rows = check.exists(time) ? check.length(time) : 0;
-      const std::size_t snaps = check.children(rs::kSnapshots).size();
-      if (snaps != copied_snapshots || (series_copied && rows != series_rows))
-        throw std::runtime_error("the rebuilt copy " + tmp + " holds " + std::to_string(rows) + " series rows and " +
-                                 std::to_string(snaps) + " snapshots where " + std::to_string(series_rows) + " and " +
-                                 std::to_string(copied_snapshots) + " were written");
-    }
-    if (!lost.empty()) {
-      // Keep what it holds under a name of its own (a second name for the old file, which takes
-      // no room); without it the old file is not replaced.
-      const std::string kept = unusedName(path + ".damaged");
-      fs::create_hard_link(path, kept, ec);
-      if (ec)
-        throw std::runtime_error("cannot keep the damaged run file " + path + " as " + kept + " (" + ec.message() +
-                                 "), so it is not replaced; copy it aside and resume again");
-      lost += "; the old file is kept as " + kept;
-    }
+    const ResumeCopy copy = writeResumeCopy(path, tmp, series_rows, snapshots);
+    checkResumeCopy(tmp, copy, series_rows);
+    lost = copy.lost;
+    if (!lost.empty()) lost += "; the old file is kept as " + keepDamaged(path);
     replaceWith(tmp, path);
   } catch (...) {
     fs::remove(tmp, ec);

@@ -21,7 +21,7 @@ execute_process(COMMAND /usr/bin/python3 ${SRC}/tests/check_run_file.py ${OUT}/r
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "h5py check of the run file failed: ${rc}")
 endif()
-# A two-run campaign end to end: deposits, analysis, summary and figures; a second call skips.
+# A two-run campaign end to end: deposits, analysis, summary and figures; a later call resumes what is lost.
 file(REMOVE_RECURSE ${OUT}-campaign)
 file(MAKE_DIRECTORY ${OUT}-campaign)
 execute_process(COMMAND ${RODS} campaign ${SRC}/tests/data/campaign_tiny.toml --quiet
@@ -63,3 +63,32 @@ foreach(fig snapshots density_profiles volume_fraction orientation correlation p
     message(FATAL_ERROR "campaign figure ${fig}.png missing")
   endif()
 endforeach()
+# The campaign's printed lines: what is to do, then the closing line.
+if(NOT log MATCHES "campaign tiny: 2 runs, 2 to do \\(0 finished already\\), 2 at once -> campaign-tiny\n"
+   OR NOT log MATCHES "\ncampaign tiny: 2 of 2 runs finished and analysed in ")
+  message(FATAL_ERROR "rods campaign did not print its plan and closing lines:\n${log}")
+endif()
+# --status: a line per run and the totals.
+function(check_campaign_status run_line totals when)
+  execute_process(COMMAND ${RODS} campaign ${SRC}/tests/data/campaign_tiny.toml --status
+                  WORKING_DIRECTORY ${OUT}-campaign RESULT_VARIABLE rc OUTPUT_VARIABLE status ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT status MATCHES "\n  ${run_line}\n" OR NOT status MATCHES "\n${totals}\n")
+    message(FATAL_ERROR "rods campaign --status ${when} (${rc}):\n${status}\n${err}")
+  endif()
+endfunction()
+check_campaign_status("d3_bo0_seed1             done        finished and analysed"
+                      "2 done, 0 running, 0 waiting, 0 stopped, 0 failed, 0 not started" "after the campaign")
+# A run whose run file is lost has its checkpoints: --status says so, and the next call (with its
+# per-run lines) resumes and analyses that run alone.
+file(REMOVE ${OUT}-campaign/campaign-tiny/d3_bo1e3_seed1/run.h5)
+check_campaign_status("d3_bo1e3_seed1           stopped     has checkpoints; carries on when resubmitted"
+                      "1 done, 0 running, 0 waiting, 1 stopped, 0 failed, 0 not started" "after a lost run file")
+execute_process(COMMAND ${RODS} campaign ${SRC}/tests/data/campaign_tiny.toml
+                WORKING_DIRECTORY ${OUT}-campaign RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE err)
+if(NOT rc EQUAL 0
+   OR NOT log MATCHES "^campaign tiny: 2 runs, 1 to do \\(1 finished already\\), 2 at once -> campaign-tiny\n"
+   OR NOT log MATCHES "\nstart  d3_bo1e3_seed1           resume\ndone   d3_bo1e3_seed1           resume exit 0, "
+   OR NOT log MATCHES "\nstart  d3_bo1e3_seed1           analyze\ndone   d3_bo1e3_seed1           analyze exit 0, "
+   OR log MATCHES "d3_bo0_seed1")
+  message(FATAL_ERROR "rods campaign did not resume the run alone (${rc}):\n${log}\n${err}")
+endif()

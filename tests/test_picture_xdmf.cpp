@@ -97,6 +97,57 @@ TEST_CASE("packing SVG has one element per particle, gray walls and a legend", "
   }
 }
 
+// The picture's frame, header, title and legend as written, to the character: a change to the
+// writer that moves or reformats any of them shows here. The frame is cut 2 grain widths above
+// the highest grain (the triangle's top at y = 20.98), plus one width of margin: y up to 23.98.
+TEST_CASE("packing SVG frame, title and legend lines", "[io][svg]") {
+  const auto path = scratchDir() / "lines.svg";
+  SvgOptions o;
+  o.title = "d = 5 & friends";
+  writePackingSvg(smallPacking(), path.string(), o);
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(slurp(path));
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  REQUIRE(lines.size() == 26);
+  CHECK(lines[0] == "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
+  // The frame 55 x 25.98 (the floor's bottom at y = -1, one width of margin), a title band of 2
+  // font sizes above and a legend band of 3.4 below; the font is 12 px at 4 px per width: 3.
+  CHECK(lines[1] == "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"220\" height=\"168.7261\" "
+                    "viewBox=\"-2.5 -29.9815 55 42.1815\">");
+  CHECK(lines[2] == "<defs><linearGradient id=\"orientation-hue\" x1=\"0\" y1=\"0\" x2=\"1\" y2=\"0\">"
+                    "<stop offset=\"0\" stop-color=\"#e60000\"/><stop offset=\"0.1667\" stop-color=\"#e6e600\"/>"
+                    "<stop offset=\"0.3333\" stop-color=\"#00e600\"/><stop offset=\"0.5\" stop-color=\"#00e6e6\"/>"
+                    "<stop offset=\"0.6667\" stop-color=\"#0000e6\"/><stop offset=\"0.8333\" stop-color=\"#e600e6\"/>"
+                    "<stop offset=\"1\" stop-color=\"#e60000\"/></linearGradient></defs>");
+  CHECK(lines[3] == "<rect x=\"-2.5\" y=\"-29.9815\" width=\"55\" height=\"42.1815\" fill=\"white\"/>");
+  CHECK(lines[4] == "<g transform=\"scale(1,-1)\" stroke-linecap=\"round\" stroke-linejoin=\"round\">");
+  CHECK(lines[5] == "<g id=\"walls\">");
+  CHECK(lines[10] == "<g id=\"particles\">");
+  CHECK(lines[14] == "<circle cx=\"40\" cy=\"5\" r=\"0.5\" fill=\"#e68300\"/>");
+  CHECK(lines[15] == "<path d=\"M25.2074 19.0486L26.288 20.7315L23.5244 20.1292Z\" fill=\"#15e600\" "
+                     "stroke=\"#15e600\" stroke-width=\"0.5\"/>");
+  CHECK(lines[18] == "<text x=\"25\" y=\"-25.4815\" font-size=\"3\" font-family=\"sans-serif\" "
+                     "text-anchor=\"middle\">d = 5 &amp; friends</text>");
+  const std::vector<std::string> legend(lines.begin() + 19, lines.end());
+  CHECK(legend == std::vector<std::string>{
+                      "<g id=\"legend\" font-family=\"sans-serif\" font-size=\"3\">",
+                      "<rect x=\"-1.5\" y=\"3.2\" width=\"36\" height=\"3\" fill=\"url(#orientation-hue)\" "
+                      "stroke=\"black\" stroke-width=\"0.15\"/>",
+                      "<text x=\"-1.5\" y=\"9.8\" text-anchor=\"start\">0</text>",
+                      "<text x=\"16.5\" y=\"9.8\" text-anchor=\"middle\">orientation 0..pi</text>",
+                      "<text x=\"34.5\" y=\"9.8\" text-anchor=\"end\">&#960;</text>",
+                      "</g>",
+                      "</svg>"});
+
+  SECTION("without a title the picture starts at the frame") {
+    writePackingSvg(smallPacking(), path.string());
+    CHECK_THAT(slurp(path), Catch::Contains("width=\"220\" height=\"144.7261\" viewBox=\"-2.5 -23.9815 55 36.1815\">"));
+    CHECK(slurp(path).find("<text x=\"25\"") == std::string::npos);
+  }
+}
+
 TEST_CASE("packing SVG reports an unwritable path", "[io][svg]") {
   const World w = smallPacking();
   const std::string bad = "/nonexistent-dir/x.svg";

@@ -139,6 +139,69 @@ TEST_CASE("the array script has a task per run still to do, the time limit signa
   fs::remove_all(dir);
 }
 
+// The scripts' text as written, line by line: the summary and submit scripts whole, the array
+// script's #SBATCH block and its task selection, so that any change to what sbatch and bash read
+// shows here (the signal handling is run under bash below).
+TEST_CASE("the summary, submit and array scripts as written", "[slurm]") {
+  const CampaignSpec c = parseCampaign(campaignText("out"), "grid.toml");
+  const std::vector<PlannedRun> plan = planCampaign(c, "/x/rods");  // "out" does not exist: all new
+  SlurmOptions o;
+  o.signal_seconds = 600;
+  o.sbatch_options = {"--time=12:00:00", "--partition=long"};
+  const SlurmScripts s = slurmScripts(c, plan, "/x/rods", "/w/grid.toml", "/w", o);
+  REQUIRE(s.folder == "/w/out/slurm");
+  CHECK(s.summary_text ==
+        "#!/bin/bash\n"
+        "# Campaign grid: summary and figures once every task of the array has ended\n"
+        "# (submitted with --dependency=afterany:ARRAY_JOB by submit.sh); lists the runs that did not finish.\n"
+        "#SBATCH --job-name=rods-grid-summary\n"
+        "#SBATCH --cpus-per-task=1\n"
+        "#SBATCH --output=\"/w/out/slurm/summary_%j.out\"\n"
+        "#SBATCH --time=12:00:00\n"
+        "#SBATCH --partition=long\n"
+        "\n"
+        "cd /w || exit 1\n"
+        "exec /x/rods campaign /w/grid.toml --summary\n");
+  CHECK(s.submit_text ==
+        "#!/bin/bash\n"
+        "# Submits campaign grid: the job array, then the summary job after it; appends the\n"
+        "# job ids to jobs.txt (rods campaign FILE --status reads them).\n"
+        "set -euo pipefail\n"
+        "array=$(sbatch --parsable /w/out/slurm/array.sh)\n"
+        "array=${array%%;*}  # --parsable prints ID;CLUSTER on federated clusters\n"
+        "summary=$(sbatch --parsable --dependency=afterany:\"$array\" /w/out/slurm/summary.sh)\n"
+        "summary=${summary%%;*}\n"
+        "printf 'array %s\\nsummary %s\\n' \"$array\" \"$summary\" >> /w/out/slurm/jobs.txt\n"
+        "echo \"submitted: array job $array (8 tasks: 0-7), summary job $summary after it\"\n");
+  const std::string head =
+      "#!/bin/bash\n"
+      "# Campaign grid (/w/grid.toml) on Slurm, one array task per run; written by\n"
+      "# `rods campaign FILE --scheduler slurm`. Submit it with submit.sh (the summary job follows it).\n"
+      "#SBATCH --job-name=rods-grid\n"
+      "#SBATCH --array=0-7\n"
+      "#SBATCH --cpus-per-task=2\n"
+      "#SBATCH --signal=B:USR1@600\n"
+      "#SBATCH --requeue\n"
+      "#SBATCH --open-mode=append\n"
+      "#SBATCH --output=\"/w/out/slurm/task_%a.out\"\n"
+      "#SBATCH --time=12:00:00\n"
+      "#SBATCH --partition=long\n"
+      "\n"
+      ": \"${SLURM_ARRAY_TASK_ID:?this is a Slurm job array script: submit it with sbatch}\"\n"
+      "# The task index is the run's place in the campaign's grid (d, then Bo, then seed).\n"
+      "runs=(d2_bo0_seed1 d2_bo0_seed2 d2_bo1e4_seed1 d2_bo1e4_seed2 d5_bo0_seed1 d5_bo0_seed2 d5_bo1e4_seed1 "
+      "d5_bo1e4_seed2)\n"
+      "run=${runs[$SLURM_ARRAY_TASK_ID]}\n"
+      "cd /w || exit 1\n"
+      "\n"
+      "# USR1 (--signal above) comes only to this shell";
+  CHECK(s.array_text.substr(0, head.size()) == head);
+  CHECK(countOf(s.array_text, "\n") == 44);
+  CHECK_THAT(s.array_text, Catch::EndsWith("  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
+                                           "fi\n"
+                                           "exit \"$status\"\n"));
+}
+
 TEST_CASE("paths with spaces, quotes and % are quoted for bash and for sbatch", "[slurm]") {
   const CampaignSpec c = parseCampaign(campaignText("out 1", 0), "grid.toml");
   const std::vector<PlannedRun> plan = planCampaign(c, "/x/rods");  // "out 1" does not exist: all new
