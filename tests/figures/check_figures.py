@@ -142,6 +142,40 @@ def main():
         check(len(rows) == 4 and rows[3].startswith("| 0 | verlet | 2e-05 | 3 |") and rows[3].endswith("| none found |"),
               f"accuracy_table.py: equal analyses do not differ: {rows}")
 
+        # The one command behind docs/results.md: a group of runs and a study of two settings.
+        import shutil
+        results = os.path.join(tmp, "results")
+        os.makedirs(os.path.join(results, "grid"))
+        for r in runs:
+            shutil.copy(r, os.path.join(results, "grid"))
+        for path in accuracy[:6]:  # gear 5e-6 and verlet 2e-5
+            setting = os.path.join(results, "study", "_".join(os.path.basename(path).split("_")[1:3]))
+            os.makedirs(setting, exist_ok=True)
+            shutil.copy(path, setting)
+        report = os.path.join(tmp, "report")
+        rc, log = run([os.path.join(apps, "results_report.py"), results, report, "--figures", "grid"])
+        check(rc == 0 and "3 groups, 1 studies, 0 failures" in log, f"results_report.py runs: {log[-800:]}")
+        with open(os.path.join(report, "grid", "claims.md")) as f:
+            rows = [line for line in f.read().splitlines() if line.startswith("| ")]
+        check(len(rows) == 5 and any(r.startswith("| 2 | 0 | 40 | 2 |") for r in rows),
+              f"results_report.py: grid/claims.md holds claims_table.py's header and 4 rows: {rows}")
+        check(os.path.isfile(os.path.join(report, "grid", "janssen.md")), "results_report.py: grid/janssen.md")
+        for png in ALL_PNGS:
+            check(valid_png(os.path.join(report, "grid", "figures", png)), f"results_report.py draws grid/{png}")
+        check(not os.path.exists(os.path.join(report, "study", "gear_5e-06", "figures")),
+              "results_report.py: no figures for a group --figures leaves out")
+        with open(os.path.join(report, "study", "table.md")) as f:
+            rows = [line for line in f.read().splitlines() if line.startswith("| ")]
+        check(len(rows) == 3 and rows[1].endswith("| (reference) |") and rows[2].endswith("| none found |"),
+              f"results_report.py: study/table.md compares the settings: {rows}")
+        with open(os.path.join(report, "index.md")) as f:
+            index = f.read()
+        check("## grid: 5 runs" in index and "grid/figures/" in index, f"results_report.py: index.md: {index[:600]}")
+        rc, log = run([os.path.join(apps, "results_report.py"), results, report, "--figures", "nosuch"])
+        check(rc == 2 and "nosuch" in log and "grid" in log, f"results_report.py: an unknown group is refused: {log}")
+        rc, log = run([os.path.join(apps, "results_report.py"), os.path.join(tmp, "none"), report])
+        check(rc == 2 and "does not exist" in log, f"results_report.py: a missing folder is refused: {log}")
+
         if os.environ.get("RODS_FIGURES_KEEP"):
             import shutil
             keep = os.environ["RODS_FIGURES_KEEP"]
