@@ -241,6 +241,38 @@ int runCampaign(const std::string& campaign_toml, const std::string& rods, const
 // ---------------------------------------------------------------------------------------------
 // One run in the foreground (a Slurm task), and the summary alone (the job after the array)
 // ---------------------------------------------------------------------------------------------
+namespace {
+
+// Waits for a step of a run in the foreground. A stop signal is noted, once, and not forwarded:
+// the step shares this process group, so a signal to the group (the batch script's TERM, Slurm's
+// own) reached it already, and a second one would kill it mid-checkpoint.
+Exit waitNotingStop(pid_t pid, const SignalScope& signals, const PlannedRun& r, int& stop_signal) {
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0)
+    if (const int sig = signals.wait(1.0); sig && !stop_signal) {
+      stop_signal = sig;
+      std::printf("signal %d: %s stops at its next checkpoint\n", sig, r.name.c_str());
+      std::fflush(stdout);
+    }
+  return exitOf(status);
+}
+
+// Records how the step ended in status.toml and prints its line (and, for a deposit that did not
+// settle, the warning); returns the run's state after it (stateAfter).
+std::string recordStepEnd(const PlannedRun& r, const char* what, bool analysing, const Exit& e,
+                          Clock::time_point start) {
+  const char* state = stateAfter(e, analysing);
+  writeRunStatus(r.dir, currentRunStatus(state, what, e.code));
+  std::printf("%-9s %s %s exit %d, %s\n", state, r.name.c_str(), what, e.code, clockTime(since(start)).c_str());
+  if (!analysing && e.code == kExitNotSettled)
+    std::printf("warning: %s did not settle (see %s/log.txt); analysed anyway and marked in the summary\n",
+                r.name.c_str(), r.dir.c_str());
+  std::fflush(stdout);
+  return state;
+}
+
+}  // namespace
+
 int runCampaignRun(const std::string& campaign_toml, const std::string& run_name, const std::string& rods) {
   const CampaignSpec c = loadCampaign(campaign_toml);
   // Only this run's folder is read: the other tasks' live run files are not to be touched.
@@ -252,8 +284,7 @@ int runCampaignRun(const std::string& campaign_toml, const std::string& run_name
   for (bool analysing = r.simulate.empty(); r.state != RunState::Done; analysing = true) {
     const char* what = stepName(r, analysing);
     std::string error;
-    // The run shares this process group: a signal to the group (the batch script's TERM, Slurm's
-    // own) reaches it once, so it is not forwarded (a second one would kill it mid-checkpoint).
+    // In this process group: see waitNotingStop.
     const pid_t pid = spawn(analysing ? r.analyze : r.simulate, r.dir + "/log.txt", signals.oldMask(), error,
                             /*own_group=*/false);
     if (pid < 0) {
@@ -265,26 +296,13 @@ int runCampaignRun(const std::string& campaign_toml, const std::string& run_name
     std::printf("start  %s %s\n", r.name.c_str(), what);
     std::fflush(stdout);
     const Clock::time_point t0 = Clock::now();
-    int status = 0;
-    while (waitpid(pid, &status, WNOHANG) == 0)
-      if (const int sig = signals.wait(1.0); sig && !stop_signal) {
-        stop_signal = sig;
-        std::printf("signal %d: %s stops at its next checkpoint\n", sig, r.name.c_str());
-        std::fflush(stdout);
-      }
-    const Exit e = exitOf(status);
-    const char* state = stateAfter(e, analysing);
-    writeRunStatus(r.dir, currentRunStatus(state, what, e.code));
-    std::printf("%-9s %s %s exit %d, %s\n", state, r.name.c_str(), what, e.code, clockTime(since(t0)).c_str());
-    if (!analysing && e.code == kExitNotSettled)
-      std::printf("warning: %s did not settle (see %s/log.txt); analysed anyway and marked in the summary\n",
-                  r.name.c_str(), r.dir.c_str());
-    std::fflush(stdout);
-    if (std::string(state) == "failed") {
+    const Exit e = waitNotingStop(pid, signals, r, stop_signal);
+    const std::string state = recordStepEnd(r, what, analysing, e, t0);
+    if (state == "failed") {
       std::printf("log: %s/log.txt\n", r.dir.c_str());
       return e.code == 0 ? 1 : e.code;
     }
-    if (std::string(state) == "stopped") return e.code;
+    if (state == "stopped") return e.code;
     if (analysing) break;
     if (stop_signal) return 128 + stop_signal;  // simulated; the analysis waits for the next start
   }

@@ -26,22 +26,30 @@ std::vector<int> defaultThreadCounts(int cores) {
   return t;
 }
 
-ScalingResult runScalingBench(const ScalingBenchOptions& o) {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The options rods bench also checks on its command line, for callers of the library.
+void checkOptions(const ScalingBenchOptions& o) {
   if (o.count < 1) throw std::invalid_argument("--n must be at least 1 rod, not " + std::to_string(o.count));
   if (!(o.aspect_ratio >= 1.0 && o.aspect_ratio <= 50.0))
     throw std::invalid_argument("--d must be between 1 and 50, not " + std::to_string(o.aspect_ratio));
   if (!(o.bond_number >= 0.0)) throw std::invalid_argument("--bo must be >= 0");
   if (!(o.seconds > 0.0 && o.seconds <= 3600.0)) throw std::invalid_argument("--seconds must be in (0, 3600]");
-  ScalingResult r;
-  r.cores = static_cast<int>(std::thread::hardware_concurrency());
-  std::vector<int> threads = o.threads.empty() ? defaultThreadCounts(std::max(1, r.cores)) : o.threads;
+}
+
+// The thread counts asked for, else the default list for this many cores.
+std::vector<int> threadCounts(const ScalingBenchOptions& o, int cores) {
+  std::vector<int> threads = o.threads.empty() ? defaultThreadCounts(std::max(1, cores)) : o.threads;
   for (int t : threads)
     if (t < 1 || t > 4096) throw std::invalid_argument("--threads: each count must be 1..4096, not " + std::to_string(t));
-  double load[1];
-  if (getloadavg(load, 1) == 1) r.load_average = load[0];
-  r.aspect_ratio = o.aspect_ratio;
-  r.bond_number = o.bond_number;
-  r.bed = o.bed;
+  return threads;
+}
+
+// The settled bed, from the cache or built into it (a minute or more for a large one, hence the
+// line first); records its file, whether it was built and its rods in `r`.
+WorldState loadBed(const ScalingBenchOptions& o, ScalingResult& r) {
   const std::string cache = o.cache_dir.empty() ? defaultBedCache() : o.cache_dir;
   r.bed_file = settledBedFile(o.count, o.aspect_ratio, o.bond_number, cache, 0.5, o.bed);
   if (o.progress) {
@@ -49,37 +57,67 @@ ScalingResult runScalingBench(const ScalingBenchOptions& o) {
                  o.bond_number, r.bed_file.c_str());
     std::fflush(stderr);
   }
-  const WorldState bed = settledBed(o.count, o.aspect_ratio, o.bond_number, cache, 0.5, &r.bed_built, o.bed);
+  WorldState bed = settledBed(o.count, o.aspect_ratio, o.bond_number, cache, 0.5, &r.bed_built, o.bed);
   r.rods = bed.world.particles.mobileCount();
-  using clock = std::chrono::steady_clock;
+  return bed;
+}
+
+// Steps a copy of the bed on `threads` threads for at least `seconds` and 10 steps, after a
+// warm-up that sizes the buffers and starts the threads; speed-up and efficiency still to come.
+ScalingPoint timeSteps(const WorldState& bed, int threads, double seconds, int rods) {
+  World w = bed.world;
+  GraphOptions go;
+  go.threads = threads;
+  GraphStepper stepper(w, go, bed.contacts);
+  stepper.run(20);
+  ScalingPoint p;
+  p.threads = threads;
+  const auto t0 = Clock::now();
+  double elapsed = 0;
+  while (elapsed < seconds || p.steps < 10) {
+    stepper.run(10);
+    p.steps += 10;
+    elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  p.seconds = elapsed;
+  p.particle_steps_per_s = double(p.steps) * rods / elapsed;
+  return p;
+}
+
+// Speed-up and efficiency against the first point (itself when there is none yet).
+void compareWithFirst(ScalingPoint& p, const std::vector<ScalingPoint>& earlier) {
+  const double base = earlier.empty() ? p.particle_steps_per_s : earlier.front().particle_steps_per_s;
+  const int base_threads = earlier.empty() ? p.threads : earlier.front().threads;
+  p.speedup = p.particle_steps_per_s / base;
+  p.efficiency = p.speedup * base_threads / p.threads;
+}
+
+void printPoint(const ScalingPoint& p) {
+  std::fprintf(stderr, "rods bench: %d thread%s: %.3g M particle-steps/s (%llu steps in %.2f s)\n", p.threads,
+               p.threads == 1 ? "" : "s", p.particle_steps_per_s / 1e6, static_cast<unsigned long long>(p.steps),
+               p.seconds);
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+ScalingResult runScalingBench(const ScalingBenchOptions& o) {
+  checkOptions(o);
+  ScalingResult r;
+  r.cores = static_cast<int>(std::thread::hardware_concurrency());
+  const std::vector<int> threads = threadCounts(o, r.cores);
+  // The load before the run: a busy machine makes the numbers mean little (scalingTable warns).
+  double load[1];
+  if (getloadavg(load, 1) == 1) r.load_average = load[0];
+  r.aspect_ratio = o.aspect_ratio;
+  r.bond_number = o.bond_number;
+  r.bed = o.bed;
+  const WorldState bed = loadBed(o, r);
   for (int t : threads) {
-    World w = bed.world;
-    GraphOptions go;
-    go.threads = t;
-    GraphStepper stepper(w, go, bed.contacts);
-    stepper.run(20);  // warm-up: buffers sized, threads started
-    ScalingPoint p;
-    p.threads = t;
-    const auto t0 = clock::now();
-    double elapsed = 0;
-    while (elapsed < o.seconds || p.steps < 10) {
-      stepper.run(10);
-      p.steps += 10;
-      elapsed = std::chrono::duration<double>(clock::now() - t0).count();
-    }
-    p.seconds = elapsed;
-    p.particle_steps_per_s = double(p.steps) * r.rods / elapsed;
-    const double base = r.points.empty() ? p.particle_steps_per_s : r.points.front().particle_steps_per_s;
-    const int base_threads = r.points.empty() ? t : r.points.front().threads;
-    p.speedup = p.particle_steps_per_s / base;
-    p.efficiency = p.speedup * base_threads / t;
+    ScalingPoint p = timeSteps(bed, t, o.seconds, r.rods);
+    compareWithFirst(p, r.points);
     r.points.push_back(p);
-    if (o.progress) {
-      std::fprintf(stderr, "rods bench: %d thread%s: %.3g M particle-steps/s (%llu steps in %.2f s)\n", t,
-                   t == 1 ? "" : "s", p.particle_steps_per_s / 1e6, static_cast<unsigned long long>(p.steps),
-                   p.seconds);
-      std::fflush(stderr);
-    }
+    if (o.progress) printPoint(p);
   }
   return r;
 }

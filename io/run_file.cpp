@@ -366,6 +366,15 @@ Settlement readSettlement(const h5::File& f) {
 void RunFile::writeFinal(const World& w, const ContactList& contact_list, const std::string& stop_reason,
                          double wall_seconds, const Settlement& settlement) {
   final_ = writeParticles(w, rs::kFinal);
+  writeFinalAttributes(w, contact_list, stop_reason, wall_seconds, settlement);
+  writeFinalContacts(contact_list);
+  writeFinalNetwork(w, contact_list);
+  writeFinalWalls(w);
+  flush();
+}
+
+void RunFile::writeFinalAttributes(const World& w, const ContactList& contact_list, const std::string& stop_reason,
+                                   double wall_seconds, const Settlement& settlement) {
   file_.setAttribute(rs::kFinal, rs::kStopReason, stop_reason);
   file_.setAttribute(rs::kFinal, rs::kSettled, std::int64_t{settlement.settled});
   file_.setAttribute(rs::kFinal, rs::kRodsInFlight, std::int64_t{settlement.rods_in_flight});
@@ -373,40 +382,61 @@ void RunFile::writeFinal(const World& w, const ContactList& contact_list, const 
   file_.setAttribute(rs::kFinal, rs::kKeOrders, settlement.ke_orders);
   file_.setAttribute(rs::kFinal, rs::kWallSeconds, wall_seconds);
   file_.setAttribute(rs::kFinal, rs::kStateHash, hex64(stateHash(w, contact_list)));
-  const std::size_t n = contact_list.size();
-  std::vector<std::uint64_t> key(n);
-  std::vector<std::uint32_t> a(n), b(n);
-  std::vector<double> normal(2 * n), point(2 * n), overlap(n), force(2 * n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const Contact& c = contact_list[k];
-    key[k] = c.key;
-    a[k] = FeatureKey::idA(c.key);
-    b[k] = FeatureKey::idB(c.key);
-    normal[2 * k] = c.nx; normal[2 * k + 1] = c.ny;
-    point[2 * k] = c.px; point[2 * k + 1] = c.py;
-    overlap[k] = c.delta;
-    force[2 * k] = c.fx; force[2 * k + 1] = c.fy;
+}
+
+namespace {
+// The contacts as columns, one row per contact (vectors two columns wide).
+struct ContactColumns {
+  std::vector<std::uint64_t> key;
+  std::vector<std::uint32_t> a, b;
+  std::vector<double> normal, point, overlap, force;
+};
+
+ContactColumns contactColumns(const ContactList& contact_list) {
+  ContactColumns col;
+  for (const Contact& c : contact_list) {
+    col.key.push_back(c.key);
+    col.a.push_back(FeatureKey::idA(c.key));
+    col.b.push_back(FeatureKey::idB(c.key));
+    col.normal.insert(col.normal.end(), {c.nx, c.ny});
+    col.point.insert(col.point.end(), {c.px, c.py});
+    col.overlap.push_back(c.delta);
+    col.force.insert(col.force.end(), {c.fx, c.fy});
   }
-  const auto contacts = [](const char* name) { return schemaPath(rs::kFinalContacts, name); };
+  return col;
+}
+
+std::string finalContactsPath(const char* name) { return schemaPath(rs::kFinalContacts, name); }
+}  // namespace
+
+void RunFile::writeFinalContacts(const ContactList& contact_list) {
+  const ContactColumns col = contactColumns(contact_list);
   file_.createGroup(rs::kFinalContacts);
-  file_.writeUInt64(contacts(rs::kContactKey), key);
-  file_.writeUInt32(contacts(rs::kContactA), a);
-  file_.writeUInt32(contacts(rs::kContactB), b);
-  file_.writeReal(contacts(rs::kContactNormal), normal, 2);
-  file_.writeReal(contacts(rs::kContactPoint), point, 2);
-  file_.writeReal(contacts(rs::kContactOverlap), overlap);
-  file_.writeReal(contacts(rs::kContactForce), force, 2);
-  // The network as lines for viewers (run.xmf's "contacts" grid).
+  file_.writeUInt64(finalContactsPath(rs::kContactKey), col.key);
+  file_.writeUInt32(finalContactsPath(rs::kContactA), col.a);
+  file_.writeUInt32(finalContactsPath(rs::kContactB), col.b);
+  file_.writeReal(finalContactsPath(rs::kContactNormal), col.normal, 2);
+  file_.writeReal(finalContactsPath(rs::kContactPoint), col.point, 2);
+  file_.writeReal(finalContactsPath(rs::kContactOverlap), col.overlap);
+  file_.writeReal(finalContactsPath(rs::kContactForce), col.force, 2);
+}
+
+// The network as lines for viewers (run.xmf's "contacts" grid), beside the contacts.
+void RunFile::writeFinalNetwork(const World& w, const ContactList& contact_list) {
+  const std::size_t n = contact_list.size();
   const ContactNetwork net = contactNetwork(w, contact_list);
   std::vector<std::uint32_t> line_nodes(3 * n);
   for (std::size_t k = 0; k < line_nodes.size(); ++k) line_nodes[k] = static_cast<std::uint32_t>(k);
-  file_.writeReal(contacts(rs::kNetworkPoints), net.points, 2);
-  file_.write(contacts(rs::kNetworkCells), line_nodes, 3);
-  file_.writeReal(contacts(rs::kNetworkNormalForce), net.normal_force);
-  file_.writeReal(contacts(rs::kNetworkTangentialForce), net.tangential_force);
-  file_.write(contacts(rs::kNetworkCohesive), net.cohesive);
+  file_.writeReal(finalContactsPath(rs::kNetworkPoints), net.points, 2);
+  file_.write(finalContactsPath(rs::kNetworkCells), line_nodes, 3);
+  file_.writeReal(finalContactsPath(rs::kNetworkNormalForce), net.normal_force);
+  file_.writeReal(finalContactsPath(rs::kNetworkTangentialForce), net.tangential_force);
+  file_.write(finalContactsPath(rs::kNetworkCohesive), net.cohesive);
   network_ = {rs::kFinalContacts, n};
-  // Walls, so that readers can draw the box: endpoints (m x 4) and radius (m).
+}
+
+// Walls, so that readers can draw the box: endpoints (m x 4) and radius (m).
+void RunFile::writeFinalWalls(const World& w) {
   const ParticleStore& p = w.particles;
   std::vector<double> ends, radius;
   for (int i = 0; i < p.first_mobile; ++i) {
@@ -420,7 +450,6 @@ void RunFile::writeFinal(const World& w, const ContactList& contact_list, const 
   const CoreGeometry walls = coreGeometry(w, 0, p.first_mobile);
   writeCores(walls, schemaPath(rs::kFinalWalls, rs::kCore));
   walls_ = {rs::kFinalWalls, static_cast<std::size_t>(p.first_mobile), walls.radius.size(), walls.cells.size()};
-  flush();
 }
 
 }  // namespace rods

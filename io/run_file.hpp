@@ -101,6 +101,13 @@ class RunFile {
   void writeCores(const CoreGeometry& core, const std::string& group);
   void writeScene(const SceneConfig& scene);
   void writePendingSeries();
+  // The parts of writeFinal, in the order they are written: /final's attributes (stop reason,
+  // settlement, wall seconds, state hash), /final/contacts, the network beside them, /final/walls.
+  void writeFinalAttributes(const World& w, const ContactList& contacts, const std::string& stop_reason,
+                            double wall_seconds, const Settlement& settlement);
+  void writeFinalContacts(const ContactList& contacts);
+  void writeFinalNetwork(const World& w, const ContactList& contacts);
+  void writeFinalWalls(const World& w);
   h5::File file_;
   std::vector<XdmfSnapshot> snapshots_;
   std::optional<XdmfSnapshot> final_;  // written by writeFinal

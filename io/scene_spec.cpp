@@ -60,15 +60,9 @@ std::uint64_t stepsOf(double seconds, double dt) {
   return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(seconds / dt)));
 }
 
-}  // namespace
-
-DepositionSpec DepositionSpec::from(const SceneConfig& s) {
-  DepositionSpec spec;
-  spec.count = static_cast<int>(s.integer("particles.count"));
-  spec.aspect_ratio = s.real("particles.aspect_ratio");
-  spec.gravity = s.real("model.gravity");
-  spec.bond_number = s.real("model.bond_number");
-  ModelParams& p = spec.params;
+// model.*, integration.dt: the contact law's and the integrator's parameters.
+ModelParams modelParams(const SceneConfig& s, const DepositionSpec& spec) {
+  ModelParams p;
   p.gravity = Vec2(0.0, -spec.gravity);
   p.k_n = s.real("model.k_n");
   p.k_t = s.real("model.k_t");
@@ -80,14 +74,12 @@ DepositionSpec DepositionSpec::from(const SceneConfig& s) {
   p.dt = s.real("integration.dt");
   // Monodisperse: the mean mass of Bo is the rod's mass.
   p.cohesion_force = spec.bond_number * p.density * areaMoments(makeRod(spec.aspect_ratio)).area * spec.gravity;
-  spec.integrator = parseIntegrator(s.text("integration.integrator"));
+  return p;
+}
 
-  const double width = s.real("box.width");
-  spec.box_width = width > 0 ? width : 20.0 * spec.aspect_ratio;
-  spec.box_height_given = s.real("box.height") > 0;
-  spec.box_height = spec.box_height_given ? s.real("box.height") : derivedBoxHeight(s, spec.box_width);
-
-  FeedSpec& f = spec.feed;
+// feed.*, run.seed: the feeder's settings, for the rods and the box of `spec`.
+FeedSpec feedSpec(const SceneConfig& s, const DepositionSpec& spec) {
+  FeedSpec f;
   f.count = spec.count;
   f.aspect_ratio = spec.aspect_ratio;
   f.box_width = spec.box_width;
@@ -99,7 +91,11 @@ DepositionSpec DepositionSpec::from(const SceneConfig& s) {
   f.max_speed = s.real("feed.max_speed");
   f.max_spin = s.real("feed.max_spin");
   f.seed = static_cast<std::uint64_t>(s.integer("run.seed"));
+  return f;
+}
 
+// stop.*, checkpoint.*, output.*, run.threads: when the run ends and what it records meanwhile.
+void readStopAndCadences(const SceneConfig& s, DepositionSpec& spec) {
   spec.stop.ke_orders = s.real("stop.ke_orders");
   spec.stop.max_relax_time = s.real("stop.max_relax_time");
   spec.stop.feed_stall_time = s.real("stop.feed_stall_time");
@@ -114,6 +110,25 @@ DepositionSpec DepositionSpec::from(const SceneConfig& s) {
   spec.output.picture = s.flag("output.picture");
   spec.output.in_situ = s.flag("output.in_situ");
   spec.threads = static_cast<int>(s.integer("run.threads"));
+}
+
+}  // namespace
+
+DepositionSpec DepositionSpec::from(const SceneConfig& s) {
+  DepositionSpec spec;
+  spec.count = static_cast<int>(s.integer("particles.count"));
+  spec.aspect_ratio = s.real("particles.aspect_ratio");
+  spec.gravity = s.real("model.gravity");
+  spec.bond_number = s.real("model.bond_number");
+  spec.params = modelParams(s, spec);
+  spec.integrator = parseIntegrator(s.text("integration.integrator"));
+  // The box first: the feed enters it.
+  const double width = s.real("box.width");
+  spec.box_width = width > 0 ? width : 20.0 * spec.aspect_ratio;
+  spec.box_height_given = s.real("box.height") > 0;
+  spec.box_height = spec.box_height_given ? s.real("box.height") : derivedBoxHeight(s, spec.box_width);
+  spec.feed = feedSpec(s, spec);
+  readStopAndCadences(s, spec);
   checkDerivedQuantities(s, spec);
   return spec;
 }

@@ -9,7 +9,7 @@ set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase 
     test_random_pile)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
 set(RODS_APP_TESTS test_deposition test_checkpoint test_stability test_analyze_run test_campaign
-    test_slurm_launcher test_campaign_status
+    test_slurm_launcher test_campaign_status test_campaign_run test_scaling_bench
     test_averaged_packing test_durable_writes test_settled_bed)
 foreach(t ${RODS_TESTS})
   add_executable(${t} ${t}.cpp)
