@@ -9,7 +9,7 @@ set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase 
     test_random_pile)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
 set(RODS_APP_TESTS test_deposition test_checkpoint test_stability test_analyze_run test_campaign
-    test_slurm_launcher test_campaign_status
+    test_slurm_launcher test_campaign_status test_campaign_run test_scaling_bench
     test_averaged_packing test_durable_writes test_settled_bed)
 foreach(t ${RODS_TESTS})
   add_executable(${t} ${t}.cpp)
@@ -43,6 +43,9 @@ add_test(NAME test_picture_xdmf COMMAND test_picture_xdmf)
 add_executable(test_view_geometry test_view_geometry.cpp)
 target_link_libraries(test_view_geometry PRIVATE rods_io rods_test_main)
 add_test(NAME test_view_geometry COMMAND test_view_geometry)
+add_executable(test_run_file_final test_run_file_final.cpp)
+target_link_libraries(test_run_file_final PRIVATE rods_io rods_test_main)
+add_test(NAME test_run_file_final COMMAND test_run_file_final)
 foreach(t ${RODS_APP_TESTS})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE rods_app rods_test_main)
