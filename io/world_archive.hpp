@@ -42,9 +42,9 @@ void serialize(Archive& ar, Contact& c) {
   ar(c.key, c.a, c.b, c.nx, c.ny, c.px, c.py, c.delta, c.xi_x, c.xi_y, c.fx, c.fy, c.tau_a, c.tau_b);
 }
 
-// Files before rods 0.7.1 kept an id -> index map beside the particles. Ids are indices
-// (particles are only ever appended), so files keep the map's place, written as the identity,
-// and a file whose ids or map are not the identity is refused.
+// Earlier rods kept an id -> index map beside the particles. Ids are indices (particles are only
+// ever appended), so files keep the map's place, written as the identity, and a file whose ids or
+// map are not the identity is refused.
 inline std::vector<std::int32_t> identityIndexOfId(const ParticleStore& p) {
   std::vector<std::int32_t> map(p.size());
   for (int i = 0; i < p.size(); ++i) map[i] = i;
