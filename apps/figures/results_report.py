@@ -8,7 +8,7 @@ of settings STUDY/SETTING/*.h5 (results/accuracy/). For each group OUT_DIR/GROUP
   claims.md   the measures behind the paper's claims (claims_table.py), one row per (d, Bo, N)
   janssen.md  the load across lines and the walls (janssen_table.py), where /analysis/load exists
   figures/    the eight figures of make_all.py (figures/log.txt: what each script said), for
-              the groups --figures names (default all; about 2.5 MB a group)
+              the groups --figures names (default all; 1-5 MB a group)
 and each study OUT_DIR/STUDY/table.md (accuracy_table.py: every setting against the reference).
 OUT_DIR/index.md lists what was made from which files. A script that fails is reported there
 and in the exit code (1), and the rest is still made."""
