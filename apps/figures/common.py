@@ -277,3 +277,10 @@ def save(fig, out, tight=True):
         fig.tight_layout()
     fig.savefig(out, dpi=130, bbox_inches="tight" if not tight else None)
     plt.close(fig)
+    # A packing of thousands of antialiased rods makes a PNG of several MB; 256 colours keep the
+    # picture and cut the file several times (docs keep such figures in git).
+    if os.path.getsize(out) > 1_000_000:
+        from PIL import Image
+        with Image.open(out) as im:
+            small = im.convert("RGB").quantize(256)
+        small.save(out, optimize=True)
