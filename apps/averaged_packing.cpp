@@ -24,7 +24,8 @@ void throwOnStopSignal(std::uint64_t step, std::uint64_t steps) {
 
 }  // namespace
 
-analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds, int threads, AveragingReport& report) {
+analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds, int threads,
+                                  AveragingReport& report) {
   return averagedPacking(w, contacts, seconds, graphStepper(threads), throwOnStopSignal, report);
 }
 

@@ -6,9 +6,10 @@
 
 namespace rods {
 
-analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds, int threads, AveragingReport& report);
+analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds, int threads,
+                                  AveragingReport& report);
 
-analysis::Packing balancedAveragedPacking(World& w, ContactList& contacts, double first_seconds, double max_window, double tolerance,
-                                          int threads, AveragingReport& report, const WindowDone& on_window = {});
+analysis::Packing balancedAveragedPacking(World& w, ContactList& contacts, double first_seconds, double max_window,
+                                          double tolerance, int threads, AveragingReport& report, const WindowDone& on_window = {});
 
 }  // namespace rods

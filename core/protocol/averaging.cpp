@@ -89,8 +89,9 @@ double medianDisplacement(const analysis::Packing& p, const std::vector<Vec2>& s
 
 }  // namespace
 
-analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds, const AveragingStepper& make_stepper,
-                                  const AveragingStopCheck& stop_check, AveragingReport& report) {
+analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds,
+                                  const AveragingStepper& make_stepper, const AveragingStopCheck& stop_check,
+                                  AveragingReport& report) {
   if (!(seconds > 0.0)) throw std::invalid_argument("averaging window must be positive seconds");
   const double dt = w.params.dt;
   const auto steps = static_cast<std::uint64_t>(std::llround(seconds / dt));
@@ -181,8 +182,9 @@ analysis::Packing averagedPacking(World& w, ContactList& contacts, double second
   return out;
 }
 
-analysis::Packing balancedAveragedPacking(World& w, ContactList& contacts, double first_seconds, double max_window, double tolerance,
-                                          const AveragingStepper& make_stepper, const AveragingStopCheck& stop_check,
+analysis::Packing balancedAveragedPacking(World& w, ContactList& contacts, double first_seconds, double max_window,
+                                          double tolerance, const AveragingStepper& make_stepper,
+                                          const AveragingStopCheck& stop_check,
                                           AveragingReport& report, const WindowDone& on_window) {
   const ParticleStore& ps = w.particles;
   std::vector<Vec2> start;

@@ -52,13 +52,14 @@ using AveragingStepper = std::function<std::unique_ptr<LoopStepper>(World& w, Co
 // Asked every 256 steps with the step and the window's steps; throws to abandon the average.
 using AveragingStopCheck = std::function<void(std::uint64_t step, std::uint64_t steps)>;
 
-// Continues the state (w and its contacts with their springs: the run's final state) for `seconds` with the same
-// physics and returns the packing made of Hann-weighted time averages: rod positions and angles,
+// Continues the state (w and its contacts with their springs: the run's final state) for
+// `seconds` with the same physics and returns the packing made of Hann-weighted time averages: rod positions and angles,
 // contact points and contact forces (a contact absent at a step counts as zero force there). Rods
 // are in the run file's order (mobile particles by dense index at the start), walls are -1.
 // Deterministic: the same state gives the same averages. The state is advanced to the window's end.
-analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds, const AveragingStepper& make_stepper,
-                                  const AveragingStopCheck& stop_check, AveragingReport& report);
+analysis::Packing averagedPacking(World& w, ContactList& contacts, double seconds,
+                                  const AveragingStepper& make_stepper, const AveragingStopCheck& stop_check,
+                                  AveragingReport& report);
 
 // Called after each window of the automatic mode with its number (1, 2, ...) and its report:
 // progress for long averages (a 0.8 s window of 3000 rods takes minutes).
@@ -67,8 +68,9 @@ using WindowDone = std::function<void(int window, const AveragingReport& report)
 // Automatic mode: windows of `first_seconds`, then twice as long each time, continuing the state,
 // until the averaged network's median force imbalance is at most `tolerance` m g or the window
 // reached `max_window` seconds; returns the last window's packing (report.windows, total_seconds).
-analysis::Packing balancedAveragedPacking(World& w, ContactList& contacts, double first_seconds, double max_window, double tolerance,
-                                          const AveragingStepper& make_stepper, const AveragingStopCheck& stop_check,
+analysis::Packing balancedAveragedPacking(World& w, ContactList& contacts, double first_seconds, double max_window,
+                                          double tolerance, const AveragingStepper& make_stepper,
+                                          const AveragingStopCheck& stop_check,
                                           AveragingReport& report, const WindowDone& on_window = {});
 
 }  // namespace rods

@@ -66,7 +66,8 @@ std::string DepositionLoop::seriesRow(std::string& stop) {
   if (pr.feed_end_time >= 0 && pr.landed_time < 0) {
     // The clock starts when the deposit has received the last rod (or at the deadline, for rods
     // that never come to touch anything).
-    if (rodsInFlight(w, stepper_.contacts()) == 0 || w.time - pr.feed_end_time >= s_.landing_deadline) pr.landed_time = w.time;
+    if (rodsInFlight(w, stepper_.contacts()) == 0 || w.time - pr.feed_end_time >= s_.landing_deadline)
+      pr.landed_time = w.time;
   }
   if (pr.landed_time >= 0) {
     pr.ke_ref = std::max(pr.ke_ref, pr.ke);  // the peak since the last rod landed
