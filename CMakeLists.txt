@@ -14,6 +14,9 @@ set(RODS_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined o
 option(RODS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra)
+# No errno from sqrt and friends: the hot loops' square roots compile to one instruction without a
+# branch around it. Results are the same bits (IEEE sqrt is exact); nothing here reads errno.
+add_compile_options(-fno-math-errno)
 if(RODS_SANITIZE)
   add_compile_options(-fsanitize=${RODS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${RODS_SANITIZE})

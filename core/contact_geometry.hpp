@@ -4,6 +4,9 @@
 // contact. Exact while the overlap is below the smaller width; see coresCross for the deep case.
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "vec2.hpp"
 
@@ -72,6 +75,106 @@ inline bool coresSeparated(const Vec2& a0, const Vec2& ea, double len_a, const V
   return outside(a0, ea, len_a, b0, b0 + eb) || outside(b0, eb, len_b, a0, a0 + ea);
 }
 
+// Vertex-edge offsets of two vertices against one edge, as vertexEdge computes them: for
+// vertex k (vx[k], vy[k]), the vector (dx[k], dy[k]) to the closest point of the edge from
+// (qx[0], qy[0]) to (qx[1], qy[1]), its squared length d2[k], and side[k] = cross(e, v - q0),
+// the vertex's side of the edge's line (as segmentsCross computes it).
+struct TwoOffsets {
+  double dx[2], dy[2], d2[2], side[2];
+};
+inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const double* qx, const double* qy,
+                                 double inv_e2, TwoOffsets& o) {
+#if defined(__SSE2__)
+  // Both vertices at once in the two lanes: the same IEEE operations in the same order, and
+  // max/min with clamp's operand order (so a NaN passes through as it does in std::clamp).
+  const __m128d VX = _mm_loadu_pd(vx), VY = _mm_loadu_pd(vy);
+  const __m128d X0 = _mm_set1_pd(qx[0]), Y0 = _mm_set1_pd(qy[0]);
+  const __m128d EX = _mm_set1_pd(qx[1] - qx[0]), EY = _mm_set1_pd(qy[1] - qy[0]);
+  const __m128d RX = _mm_sub_pd(VX, X0), RY = _mm_sub_pd(VY, Y0);
+  const __m128d along = _mm_add_pd(_mm_mul_pd(RX, EX), _mm_mul_pd(RY, EY));
+  _mm_storeu_pd(o.side, _mm_sub_pd(_mm_mul_pd(EX, RY), _mm_mul_pd(EY, RX)));
+  __m128d t = _mm_mul_pd(along, _mm_set1_pd(inv_e2));
+  t = _mm_min_pd(_mm_set1_pd(1.0), _mm_max_pd(_mm_setzero_pd(), t));
+  const __m128d DX = _mm_sub_pd(_mm_add_pd(X0, _mm_mul_pd(t, EX)), VX);
+  const __m128d DY = _mm_sub_pd(_mm_add_pd(Y0, _mm_mul_pd(t, EY)), VY);
+  _mm_storeu_pd(o.dx, DX);
+  _mm_storeu_pd(o.dy, DY);
+  _mm_storeu_pd(o.d2, _mm_add_pd(_mm_mul_pd(DX, DX), _mm_mul_pd(DY, DY)));
+#else
+  const double ex = qx[1] - qx[0], ey = qy[1] - qy[0];
+  for (int k = 0; k < 2; ++k) {
+    const double t = std::clamp(((vx[k] - qx[0]) * ex + (vy[k] - qy[0]) * ey) * inv_e2, 0.0, 1.0);
+    o.dx[k] = (qx[0] + t * ex) - vx[k];
+    o.dy[k] = (qy[0] + t * ey) - vy[k];
+    o.d2[k] = o.dx[k] * o.dx[k] + o.dy[k] * o.dy[k];
+    o.side[k] = ex * (vy[k] - qy[0]) - ey * (vx[k] - qx[0]);
+  }
+#endif
+}
+
+// The rod-rod case of forEachFeatureContact: the same four vertex-edge tests with the same
+// arithmetic, operation for operation (so the same bits), two at a time. All four distances are
+// known before the first branch, so a pair's misses cost no branch each. Returns
+// segmentsCross(a's core, b's core), from the same side products.
+template <class Emit>
+[[gnu::always_inline]] inline bool forEachRodRodContact(const WorldShape& a, const WorldShape& b, double range, Emit&& emit) {
+  TwoOffsets on_b, on_a;  // a's vertices against b's edge; b's vertices against a's edge
+  twoVertexEdgeOffsets(a.vx, a.vy, b.vx, b.vy, b.inv_edge2, on_b);
+  twoVertexEdgeOffsets(b.vx, b.vy, a.vx, a.vy, a.inv_edge2, on_a);
+  const double ra = a.radius, rb = b.radius;
+  const double reach = ra + rb + range;  // r_v + r_e + range for either owner (a sum commutes)
+  const double reach2 = reach * reach;
+  // !(d2 > reach2), as vertexEdge tests it.
+  const unsigned hits = (!(on_b.d2[0] > reach2) ? 1u : 0u) | (!(on_b.d2[1] > reach2) ? 2u : 0u) |
+                        (!(on_a.d2[0] > reach2) ? 4u : 0u) | (!(on_a.d2[1] > reach2) ? 8u : 0u);
+  auto straddles = [](const double* side) {  // segmentsCross's test, without its branches
+    return ((side[0] > 0) & (side[1] < 0)) | ((side[0] < 0) & (side[1] > 0));
+  };
+  const bool cross = straddles(on_a.side) & straddles(on_b.side);
+  if (hits == 0) return cross;
+  const double r_sum = ra + rb;
+  VertexEdgeHit hit;
+  // vertexEdge's hit branch for vertex k of p (radius r_v) against q's edge (radius r_e).
+  auto fill = [&](const TwoOffsets& o, int k, const WorldShape& p, const WorldShape& q, double r_v, double r_e) {
+    const double d2 = o.d2[k];
+    const double dist = std::sqrt(d2);
+    hit.delta = r_sum - dist;
+    if (dist > 0.0) {
+      const double inv_dist = 1.0 / dist;
+      const double nx = o.dx[k] * inv_dist, ny = o.dy[k] * inv_dist;
+      const double along = (r_v * r_v - r_e * r_e + d2) * 0.5 * inv_dist;
+      hit.normal = Vec2(nx, ny);
+      hit.point = Vec2(p.vx[k] + nx * along, p.vy[k] + ny * along);
+    } else {
+      const double s = std::sqrt(q.inv_edge2);
+      hit.normal = Vec2(-(q.vy[1] - q.vy[0]) * s, (q.vx[1] - q.vx[0]) * s);
+      hit.point = Vec2(p.vx[k] + hit.normal.x() * r_v, p.vy[k] + hit.normal.y() * r_v);
+    }
+  };
+  if (hits & 1u) {
+    fill(on_b, 0, a, b, ra, rb);
+    emit(0, 0, 0, hit);
+  }
+  if (hits & 2u) {
+    fill(on_b, 1, a, b, ra, rb);
+    emit(0, 1, 0, hit);
+  }
+  if (hits & 4u) {
+    fill(on_a, 0, b, a, rb, ra);
+    emit(1, 0, 0, hit);
+  }
+  if (hits & 8u) {
+    fill(on_a, 1, b, a, rb, ra);
+    emit(1, 1, 0, hit);
+  }
+  return cross;
+}
+
+// True for the shapes forEachRodRodContact handles: two vertices joined by one edge of known length.
+inline bool isRodShape(const WorldShape& s) {
+  return s.vertex_count == 2 && s.edge_count == 1 && s.inv_edge2 > 0.0;
+}
+
 // Calls emit(owner, vertex, edge, hit) for every feature contact of the pair, in key order
 // (owner 0 first, then vertex, then edge). Between two disks (no edges on either side) the single
 // vertex-vertex contact is reported once, with owner 0.
@@ -91,16 +194,8 @@ inline void forEachFeatureContact(const WorldShape& a, const WorldShape& b, doub
       }
     }
   };
-  if (a.vertex_count == 2 && a.edge_count == 1 && b.vertex_count == 2 && b.edge_count == 1 &&
-      a.inv_edge2 > 0.0 && b.inv_edge2 > 0.0) {
-    // Rod-rod fast path: the same four tests as the loops below, unrolled.
-    const Vec2 a0(a.vx[0], a.vy[0]), a1(a.vx[1], a.vy[1]);
-    const Vec2 b0(b.vx[0], b.vy[0]), b1(b.vx[1], b.vy[1]);
-    const Vec2 ea = a1 - a0, eb = b1 - b0;
-    if (vertexEdge(a0, b0, eb, b.inv_edge2, a.radius, b.radius, range, hit)) emit(0, 0, 0, hit);
-    if (vertexEdge(a1, b0, eb, b.inv_edge2, a.radius, b.radius, range, hit)) emit(0, 1, 0, hit);
-    if (vertexEdge(b0, a0, ea, a.inv_edge2, b.radius, a.radius, range, hit)) emit(1, 0, 0, hit);
-    if (vertexEdge(b1, a0, ea, a.inv_edge2, b.radius, a.radius, range, hit)) emit(1, 1, 0, hit);
+  if (isRodShape(a) && isRodShape(b)) {
+    forEachRodRodContact(a, b, range, emit);
     return;
   }
   if (a.edge_count == 0 && b.edge_count == 0) {

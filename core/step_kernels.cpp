@@ -106,11 +106,16 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
     // now cannot touch, and are skipped for four comparisons.
     if (!g.boxes[a].overlaps(g.boxes[b])) continue;
     const WorldShape sa = g.shapeOf(w, a), sb = g.shapeOf(w, b);
-    forEachFeatureContact(sa, sb, range, [&](int owner, int vertex, int edge, const VertexEdgeHit& h) {
+    auto emit = [&](int owner, int vertex, int edge, const VertexEdgeHit& h) {
       store(FeatureKey::pack(id_a, id_b, owner, vertex, edge), a, b, owner, h);
       stats.max_overlap = std::max(stats.max_overlap, h.delta);
       if (h.delta >= -in_range) ++stats.contacts;  // not the pairs detected just beyond d_c
-    });
+    };
+    if (isRodShape(sa) && isRodShape(sb)) {  // nearly every pair: rods and walls
+      if (forEachRodRodContact(sa, sb, range, emit)) ++stats.core_crossings;
+      continue;
+    }
+    forEachFeatureContact(sa, sb, range, emit);
     if (sa.vertex_count == 2 && sb.vertex_count == 2 &&
         segmentsCross(Vec2(sa.vx[0], sa.vy[0]), Vec2(sa.vx[1], sa.vy[1]), Vec2(sb.vx[0], sb.vy[0]),
                       Vec2(sb.vx[1], sb.vy[1])))
@@ -139,7 +144,7 @@ bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint6
   bool same = true;
   forEachContactOfPairs(w, g, pairs, begin, end, range, stats,
                         [&](std::uint64_t key, int a, int b, int owner, const VertexEdgeHit& h) {
-                          if (next == contacts.size()) contacts.emplace_back();
+                          if (next >= old_count) contacts.emplace_back();  // (grown only past the old end)
                           Contact& c = contacts[next++];
                           if (c.key != key || next > old_count) {
                             same = false;

@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <cstring>
 #include <vector>
 
 #include "contact_geometry.hpp"
 #include "feature_key.hpp"
+#include "random.hpp"
 #include "shape.hpp"
 #include "support.hpp"
 
@@ -148,4 +150,66 @@ TEST_CASE("feature keys pack and unpack, and sort by pair first", "[geometry]") 
   CHECK(FeatureKey::edge(k) == 200);
   CHECK(FeatureKey::pack(1, 2, 1, 127, 255) < FeatureKey::pack(1, 3, 0, 0, 0));
   CHECK(FeatureKey::pack(1, 9, 0, 0, 0) < FeatureKey::pack(2, 3, 0, 0, 0));
+}
+
+namespace {
+
+bool sameBits(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; }
+
+// forEachRodRodContact against the four vertexEdge calls it stands for, bit for bit, and its
+// crossing flag against segmentsCross.
+void checkRodRodPath(const std::vector<double>& ax, const std::vector<double>& ay, const std::vector<double>& bx,
+                     const std::vector<double>& by, double inv_a, double inv_b, double r, double range) {
+  const WorldShape a{ax.data(), ay.data(), 2, 1, r, inv_a}, b{bx.data(), by.data(), 2, 1, r, inv_b};
+  REQUIRE(isRodShape(a));
+  std::vector<Hit> fast;
+  const bool cross = forEachRodRodContact(a, b, range, [&](int o, int v, int e, const VertexEdgeHit& h) {
+    fast.push_back({o, v, e, h});
+  });
+  std::vector<Hit> slow;
+  const Vec2 a0(ax[0], ay[0]), a1(ax[1], ay[1]), b0(bx[0], by[0]), b1(bx[1], by[1]);
+  VertexEdgeHit h;
+  if (vertexEdge(a0, b0, b1 - b0, inv_b, r, r, range, h)) slow.push_back({0, 0, 0, h});
+  if (vertexEdge(a1, b0, b1 - b0, inv_b, r, r, range, h)) slow.push_back({0, 1, 0, h});
+  if (vertexEdge(b0, a0, a1 - a0, inv_a, r, r, range, h)) slow.push_back({1, 0, 0, h});
+  if (vertexEdge(b1, a0, a1 - a0, inv_a, r, r, range, h)) slow.push_back({1, 1, 0, h});
+  CHECK(cross == segmentsCross(a0, a1, b0, b1));
+  REQUIRE(fast.size() == slow.size());
+  for (std::size_t k = 0; k < fast.size(); ++k) {
+    CHECK(fast[k].owner == slow[k].owner);
+    CHECK(fast[k].vertex == slow[k].vertex);
+    CHECK(sameBits(fast[k].h.delta, slow[k].h.delta));
+    CHECK(sameBits(fast[k].h.normal.x(), slow[k].h.normal.x()));
+    CHECK(sameBits(fast[k].h.normal.y(), slow[k].h.normal.y()));
+    CHECK(sameBits(fast[k].h.point.x(), slow[k].h.point.x()));
+    CHECK(sameBits(fast[k].h.point.y(), slow[k].h.point.y()));
+  }
+}
+
+}  // namespace
+
+TEST_CASE("rod-rod fast path: the same bits as the vertex-edge tests", "[geometry]") {
+  // Rods of core length 4 (d = 5, w = 1) at random positions within reach of each other and
+  // random angles: every mix of 0 to 4 hits, and crossing cores.
+  Random rng(20261215);
+  const double inv_e2 = 1.0 / 16.0;
+  int hits = 0, crossings = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const double ta = rng.uniform(0.0, 6.3), tb = rng.uniform(0.0, 6.3);
+    const double cx = rng.uniform(-5.0, 5.0), cy = rng.uniform(-1.5, 1.5);
+    std::vector<double> ax{-2 * std::cos(ta), 2 * std::cos(ta)}, ay{-2 * std::sin(ta), 2 * std::sin(ta)};
+    std::vector<double> bx{cx - 2 * std::cos(tb), cx + 2 * std::cos(tb)}, by{cy - 2 * std::sin(tb), cy + 2 * std::sin(tb)};
+    const double range = trial % 2 == 0 ? 0.0 : 0.05;
+    checkRodRodPath(ax, ay, bx, by, inv_e2, inv_e2, 0.5, range);
+    if (segmentsCross(Vec2(ax[0], ay[0]), Vec2(ax[1], ay[1]), Vec2(bx[0], by[0]), Vec2(bx[1], by[1]))) ++crossings;
+    VertexEdgeHit h;
+    hits += vertexEdge(Vec2(bx[0], by[0]), Vec2(ax[0], ay[0]), Vec2(ax[1] - ax[0], ay[1] - ay[0]), inv_e2, 0.5, 0.5,
+                       range, h);
+  }
+  CHECK(hits > 200);       // the sample has contacts
+  CHECK(crossings > 200);  // and crossing cores
+  // A vertex exactly on the other core: no distance direction, the edge normal is used.
+  checkRodRodPath({0, 4}, {0, 0}, {2, 2}, {0, 4}, inv_e2, inv_e2, 0.5, 0.0);
+  // A rod end on a wall (one long edge).
+  checkRodRodPath({0, 4}, {0.9, 0.9}, {-50, 50}, {0, 0}, inv_e2, 1.0 / 10000.0, 0.5, 0.0);
 }
