@@ -3,6 +3,7 @@
 // columns r_k = dt^k r^(k)/k!: predict() advances positions and velocities before forces are
 // computed, correct() folds in the accelerations from those forces.
 #include <string_view>
+#include <type_traits>
 
 #include "particles.hpp"
 
@@ -26,23 +27,53 @@ struct GearCoefficients {
   }
 };
 
-// 6-value Gear predictor-corrector for one column set (one degree of freedom).
-// The per-particle operations are exposed so that range and index-list drivers share them.
+// 6-value Gear predictor-corrector for one column set (one degree of freedom), per particle and
+// over ranges. The range forms let the compiler do two particles per instruction; each
+// particle's arithmetic is the same, so are the bits.
 struct Gear5 {
   GearCoefficients coef = GearCoefficients::velocityDependent();
 
-  static void predictOne(GearColumns& r, int i) {  // Pascal triangle
-    r[0][i] += r[1][i] + r[2][i] + r[3][i] + r[4][i] + r[5][i];
-    r[1][i] += 2 * r[2][i] + 3 * r[3][i] + 4 * r[4][i] + 5 * r[5][i];
-    r[2][i] += 3 * r[3][i] + 6 * r[4][i] + 10 * r[5][i];
-    r[3][i] += 4 * r[4][i] + 10 * r[5][i];
-    r[4][i] += 5 * r[5][i];
+  // Pascal triangle over particles [begin, end). The loop sits in a function with restrict
+  // parameters, which is what lets GCC vectorize it.
+  static void pascalRun(double* __restrict r0, double* __restrict r1, double* __restrict r2,
+                        double* __restrict r3, double* __restrict r4, const double* __restrict r5, int begin,
+                        int end) {
+    for (int i = begin; i < end; ++i) {
+      r0[i] += r1[i] + r2[i] + r3[i] + r4[i] + r5[i];
+      r1[i] += 2 * r2[i] + 3 * r3[i] + 4 * r4[i] + 5 * r5[i];
+      r2[i] += 3 * r3[i] + 6 * r4[i] + 10 * r5[i];
+      r3[i] += 4 * r4[i] + 10 * r5[i];
+      r4[i] += 5 * r5[i];
+    }
+  }
+  static void predictOne(GearColumns& r, int i) { predictRange(r, i, i + 1); }
+  static void predictRange(GearColumns& r, int begin, int end) {
+    pascalRun(r[0].data(), r[1].data(), r[2].data(), r[3].data(), r[4].data(), r[5].data(), begin, end);
   }
   // force: the force (or torque), inv: inverse mass (or inertia), bias: extra acceleration
   // (gravity), h = dt^2 / 2.
   void correctOne(GearColumns& r, double force, double inv, double bias, double h, int i) const {
-    const double delta = h * (force * inv + bias) - r[2][i];
-    for (int k = 0; k < kGearOrder; ++k) r[k][i] += coef.c[k] * delta;
+    correctRun(r[0].data() + i, r[1].data() + i, r[2].data() + i, r[3].data() + i, r[4].data() + i,
+               r[5].data() + i, &force, &inv, bias, h, 0, 1);
+  }
+  void correctRange(GearColumns& r, const double* force, const double* inv, double bias, double h, int begin,
+                    int end) const {
+    correctRun(r[0].data(), r[1].data(), r[2].data(), r[3].data(), r[4].data(), r[5].data(), force, inv, bias, h,
+               begin, end);
+  }
+  void correctRun(double* __restrict r0, double* __restrict r1, double* __restrict r2, double* __restrict r3,
+                  double* __restrict r4, double* __restrict r5, const double* __restrict force,
+                  const double* __restrict inv, double bias, double h, int begin, int end) const {
+    const double c0 = coef.c[0], c1 = coef.c[1], c2 = coef.c[2], c3 = coef.c[3], c4 = coef.c[4], c5 = coef.c[5];
+    for (int i = begin; i < end; ++i) {
+      const double delta = h * (force[i] * inv[i] + bias) - r2[i];
+      r0[i] += c0 * delta;
+      r1[i] += c1 * delta;
+      r2[i] += c2 * delta;
+      r3[i] += c3 * delta;
+      r4[i] += c4 * delta;
+      r5[i] += c5 * delta;
+    }
   }
 };
 
@@ -63,13 +94,21 @@ struct VelocityVerlet {
 // Range drivers over particles [begin, end) for either integrator (the serial stepper, tests).
 template <class Integrator>
 void predictRange(GearColumns& r, int begin, int end) {
-  for (int i = begin; i < end; ++i) Integrator::predictOne(r, i);
+  if constexpr (std::is_same_v<Integrator, Gear5>) {
+    Gear5::predictRange(r, begin, end);
+  } else {
+    for (int i = begin; i < end; ++i) Integrator::predictOne(r, i);
+  }
 }
 template <class Integrator>
 void correctRange(const Integrator& integrator, GearColumns& r, const double* force, const double* inv,
                   double bias, double dt, int begin, int end) {
   const double h = 0.5 * dt * dt;
-  for (int i = begin; i < end; ++i) integrator.correctOne(r, force[i], inv[i], bias, h, i);
+  if constexpr (std::is_same_v<Integrator, Gear5>) {
+    integrator.correctRange(r, force, inv, bias, h, begin, end);
+  } else {
+    for (int i = begin; i < end; ++i) integrator.correctOne(r, force[i], inv[i], bias, h, i);
+  }
 }
 
 }  // namespace rods

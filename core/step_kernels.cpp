@@ -17,11 +17,18 @@ void WorldGeometry::layout(const World& w) {
   shape_info.clear();
   for (const Shape& s : w.shapes) {
     double inv_e2 = 0.0, length = 0.0;
+    WorldGeometry::ShapeInfo info{s.vertexCount(), s.edgeCount(), s.radius, 0.0, 0.0, {0, 0, 0, 0}};
     if (s.vertexCount() == 2) {
       inv_e2 = 1.0 / (s.vertices[1] - s.vertices[0]).squaredNorm();
       if (s.edgeCount() == 1) length = (s.vertices[1] - s.vertices[0]).norm();
+      info.body[0] = s.vertices[0].x();
+      info.body[1] = s.vertices[0].y();
+      info.body[2] = s.vertices[1].x();
+      info.body[3] = s.vertices[1].y();
     }
-    shape_info.push_back({s.vertexCount(), s.edgeCount(), s.radius, inv_e2, length});
+    info.inv_edge2 = inv_e2;
+    info.edge_length = length;
+    shape_info.push_back(info);
   }
   vy.resize(offset[n]);
   boxes.resize(n);
@@ -48,45 +55,32 @@ double broadphaseCellSize(const World& w, double in_diameters) {
   return std::max(diameter, 0.7 * longest);
 }
 
-void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin, int end) {
+void computeGeometryOfPolygon(const World& w, WorldGeometry& g, double margin, int i) {
   const ParticleStore& p = w.particles;
-  const double grow = 0.5 * margin;
-  for (int i = begin; i < end; ++i) {
-    const Shape& s = w.shapes[p.shape[i]];
-    const double c = std::cos(p.th[0][i]), sn = std::sin(p.th[0][i]);
-    const double cx = p.x[0][i], cy = p.y[0][i];
-    const int o = g.offset[i];
-    const double r = s.radius + grow;
-    if (s.vertexCount() == 2) {  // rods and walls: the loop below, unrolled
-      const Vec2& v0 = s.vertices[0];
-      const Vec2& v1 = s.vertices[1];
-      const double x0 = cx + c * v0.x() - sn * v0.y(), y0 = cy + sn * v0.x() + c * v0.y();
-      const double x1 = cx + c * v1.x() - sn * v1.y(), y1 = cy + sn * v1.x() + c * v1.y();
-      g.vx[o] = x0;
-      g.vy[o] = y0;
-      g.vx[o + 1] = x1;
-      g.vy[o + 1] = y1;
-      g.boxes[i] = Aabb{std::min(x0, x1) - r, std::min(y0, y1) - r, std::max(x0, x1) + r, std::max(y0, y1) + r};
-      continue;
+  const Shape& s = w.shapes[p.shape[i]];
+  const double c = std::cos(p.th[0][i]), sn = std::sin(p.th[0][i]);
+  const double cx = p.x[0][i], cy = p.y[0][i];
+  const int o = g.offset[i];
+  const double r = s.radius + 0.5 * margin;
+  Aabb box{cx, cy, cx, cy};
+  for (int k = 0; k < s.vertexCount(); ++k) {
+    const Vec2& v = s.vertices[k];
+    const double x = cx + c * v.x() - sn * v.y();
+    const double y = cy + sn * v.x() + c * v.y();
+    g.vx[o + k] = x;
+    g.vy[o + k] = y;
+    if (k == 0) {
+      box = Aabb{x, y, x, y};
+    } else {
+      box.x0 = std::min(box.x0, x); box.y0 = std::min(box.y0, y);
+      box.x1 = std::max(box.x1, x); box.y1 = std::max(box.y1, y);
     }
-    Aabb box{cx, cy, cx, cy};
-    bool first = true;
-    for (int k = 0; k < s.vertexCount(); ++k) {
-      const Vec2& v = s.vertices[k];
-      const double x = cx + c * v.x() - sn * v.y();
-      const double y = cy + sn * v.x() + c * v.y();
-      g.vx[o + k] = x;
-      g.vy[o + k] = y;
-      if (first) {
-        box = Aabb{x, y, x, y};
-        first = false;
-      } else {
-        box.x0 = std::min(box.x0, x); box.y0 = std::min(box.y0, y);
-        box.x1 = std::max(box.x1, x); box.y1 = std::max(box.y1, y);
-      }
-    }
-    g.boxes[i] = Aabb{box.x0 - r, box.y0 - r, box.x1 + r, box.y1 + r};
   }
+  g.boxes[i] = Aabb{box.x0 - r, box.y0 - r, box.x1 + r, box.y1 + r};
+}
+
+void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin, int end) {
+  for (int i = begin; i < end; ++i) computeGeometryOf(w, g, margin, i);
 }
 
 namespace {

@@ -1,6 +1,8 @@
 #pragma once
 // The stages of one time step as kernels over index ranges. The serial stepper runs each over the
 // whole range; the parallel stepper runs them per tile. None of them allocates per contact.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -25,6 +27,7 @@ struct WorldGeometry {
     int vertex_count, edge_count;
     double radius, inv_edge2;
     double edge_length;  // |e| of a rod's core (0 for other shapes)
+    double body[4];      // body-frame vertices x0, y0, x1, y1 of a 2-vertex shape (rods, walls)
   };
   std::vector<ShapeInfo> shape_info;
 
@@ -45,6 +48,29 @@ double broadphaseSweepDiameter(const World& w);
 // Transforms body vertices to world frame and computes bounding boxes grown by margin/2, so two
 // boxes overlap whenever the shapes are within `margin` of each other.
 void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin, int end);
+
+// computeGeometry for one particle (the predict pass calls it per owned rod). 2-vertex shapes,
+// nearly every particle, read the flat shape table; others go through the general loop.
+void computeGeometryOfPolygon(const World& w, WorldGeometry& g, double margin, int i);
+inline void computeGeometryOf(const World& w, WorldGeometry& g, double margin, int i) {
+  const ParticleStore& p = w.particles;
+  const WorldGeometry::ShapeInfo& s = g.shape_info[p.shape[i]];
+  if (s.vertex_count != 2) {
+    computeGeometryOfPolygon(w, g, margin, i);
+    return;
+  }
+  const double c = std::cos(p.th[0][i]), sn = std::sin(p.th[0][i]);
+  const double cx = p.x[0][i], cy = p.y[0][i];
+  const int o = g.offset[i];
+  const double r = s.radius + 0.5 * margin;
+  const double x0 = cx + c * s.body[0] - sn * s.body[1], y0 = cy + sn * s.body[0] + c * s.body[1];
+  const double x1 = cx + c * s.body[2] - sn * s.body[3], y1 = cy + sn * s.body[2] + c * s.body[3];
+  g.vx[o] = x0;
+  g.vy[o] = y0;
+  g.vx[o + 1] = x1;
+  g.vy[o + 1] = y1;
+  g.boxes[i] = Aabb{std::min(x0, x1) - r, std::min(y0, y1) - r, std::max(x0, x1) + r, std::max(y0, y1) + r};
+}
 
 struct NarrowphaseStats {
   std::uint64_t contacts = 0;

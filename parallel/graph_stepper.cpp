@@ -349,6 +349,23 @@ void GraphStepper::Impl::mergeContacts() {
 // ---------------------------------------------------------------------------------------------
 // Stages
 
+namespace {
+
+// Calls f(begin, end) for each run of consecutive indices in sorted[s0, s1): the integrator's
+// range forms then work on contiguous memory (a band's particles are mostly consecutive).
+template <class F>
+void forEachIndexRun(const std::vector<std::int32_t>& sorted, std::size_t s0, std::size_t s1, F&& f) {
+  std::size_t s = s0;
+  while (s < s1) {
+    std::size_t e = s + 1;
+    while (e < s1 && sorted[e] == sorted[e - 1] + 1) ++e;
+    f(sorted[s], sorted[e - 1] + 1);
+    s = e;
+  }
+}
+
+}  // namespace
+
 template <class Integrator>
 void GraphStepper::Impl::predict(int b) {
   Band& band = bands[b];
@@ -358,29 +375,37 @@ void GraphStepper::Impl::predict(int b) {
   band.bad_particle = -1;
   band.left_domain = false;
   double max_move = 0.0;
-  for (const std::int32_t i : band.owned) {
-    Integrator::predictOne(p.x, i);
-    Integrator::predictOne(p.y, i);
-    Integrator::predictOne(p.th, i);
-    computeGeometry(w, geometry, range, i, i + 1);
-    const Aabb& box = geometry.boxes[i];
-    const double cx = p.x[0][i], cy = p.y[0][i];
-    // How far any vertex can have moved in x or y since the pairs were found.
-    const double move = std::max(std::abs(cx - ref_x[i]), std::abs(cy - ref_y[i])) +
-                        vertex_reach[p.shape[i]] * std::abs(p.th[0][i] - ref_th[i]);
-    max_move = std::max(max_move, move);
-    const bool finite = std::isfinite(box.x0) && std::isfinite(box.y0) && std::isfinite(box.x1) &&
-                        std::isfinite(box.y1);
-    if (!finite || (has_box && (cx < box_limits.x0 || cx > box_limits.x1 || cy < box_limits.y0))) {
-      if (band.bad_particle < 0) band.bad_particle = i;
-      next_band[i] = b;  // keep the bookkeeping consistent; the step reports the error
-      continue;
+  // In chunks that stay in cache between the integrator's pass and the per-particle pass.
+  constexpr std::size_t kChunk = 256;
+  for (std::size_t s0 = 0; s0 < band.owned.size(); s0 += kChunk) {
+    const std::size_t s1 = std::min(band.owned.size(), s0 + kChunk);
+    forEachIndexRun(band.owned, s0, s1, [&](int begin, int end) {
+      predictRange<Integrator>(p.x, begin, end);
+      predictRange<Integrator>(p.y, begin, end);
+      predictRange<Integrator>(p.th, begin, end);
+    });
+    for (std::size_t s = s0; s < s1; ++s) {
+      const std::int32_t i = band.owned[s];
+      computeGeometryOf(w, geometry, range, i);
+      const Aabb& box = geometry.boxes[i];
+      const double cx = p.x[0][i], cy = p.y[0][i];
+      // How far any vertex can have moved in x or y since the pairs were found.
+      const double move = std::max(std::abs(cx - ref_x[i]), std::abs(cy - ref_y[i])) +
+                          vertex_reach[p.shape[i]] * std::abs(p.th[0][i] - ref_th[i]);
+      max_move = std::max(max_move, move);
+      const bool finite = std::isfinite(box.x0) && std::isfinite(box.y0) && std::isfinite(box.x1) &&
+                          std::isfinite(box.y1);
+      if (!finite || (has_box && (cx < box_limits.x0 || cx > box_limits.x1 || cy < box_limits.y0))) {
+        if (band.bad_particle < 0) band.bad_particle = i;
+        next_band[i] = b;  // keep the bookkeeping consistent; the step reports the error
+        continue;
+      }
+      // Outside the domain the cells clamp (still correct) but the bands lose their balance.
+      band.left_domain |= box.y1 > domain.y1 || box.y0 < domain.y0 || box.x0 < domain.x0 || box.x1 > domain.x1;
+      const int nb = layout.bandOfY(grow(box).y0);
+      next_band[i] = nb;
+      if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
     }
-    // Outside the domain the cells clamp (still correct) but the bands lose their balance.
-    band.left_domain |= box.y1 > domain.y1 || box.y0 < domain.y0 || box.x0 < domain.x0 || box.x1 > domain.x1;
-    const int nb = layout.bandOfY(grow(box).y0);
-    next_band[i] = nb;
-    if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
   }
   band.max_move = std::isfinite(max_move) ? max_move : INFINITY;
 }
@@ -577,13 +602,14 @@ void GraphStepper::Impl::gather(int b) {
 template <class Integrator>
 void GraphStepper::Impl::correct(int b, const Integrator& integrator) {
   ParticleStore& p = w.particles;
-  const double h = 0.5 * w.params.dt * w.params.dt;
+  const double dt = w.params.dt;
   const Vec2 g = w.params.gravity;
-  for (const std::int32_t i : bands[b].owned_next) {
-    integrator.correctOne(p.x, p.fx[i], p.inv_mass[i], g.x(), h, i);
-    integrator.correctOne(p.y, p.fy[i], p.inv_mass[i], g.y(), h, i);
-    integrator.correctOne(p.th, p.tau[i], p.inv_inertia[i], 0.0, h, i);
-  }
+  const std::vector<std::int32_t>& own = bands[b].owned_next;
+  forEachIndexRun(own, 0, own.size(), [&](int begin, int end) {
+    correctRange(integrator, p.x, p.fx.data(), p.inv_mass.data(), g.x(), dt, begin, end);
+    correctRange(integrator, p.y, p.fy.data(), p.inv_mass.data(), g.y(), dt, begin, end);
+    correctRange(integrator, p.th, p.tau.data(), p.inv_inertia.data(), 0.0, dt, begin, end);
+  });
 }
 
 void GraphStepper::Impl::analysis(int b) {
