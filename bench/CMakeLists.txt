@@ -7,5 +7,9 @@ foreach(b bench_step bench_kernels bench_checkpoint bench_deposit)
   target_compile_definitions(${b} PRIVATE RODS_BED_CACHE_DIR="${RODS_BED_CACHE_DIR}")
 endforeach()
 
+# Steps a saved bed and prints its hash: what callgrind profiles (bench/README.md).
+add_executable(step_bed step_bed.cpp)
+target_link_libraries(step_bed PRIVATE rods_app)
+
 # The accuracy-versus-cost study (issue 7).
 add_subdirectory(accuracy)

@@ -1,0 +1,37 @@
+// Steps a saved bed on one thread and prints its state hash: the program that callgrind profiles
+// for bench/README.md's instruction counts (instructions per step = (run with S steps - run with
+// 0 steps) / S, so loading the bed cancels out). Usage: step_bed BED.bin STEPS
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+
+#include "graph_stepper.hpp"
+#include "state_hash.hpp"
+#include "world_archive.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: step_bed BED.bin STEPS (a bed from bench/beds, e.g. pile_n6000_d5_bo0_mu0.5_v2.bin)\n");
+    return 2;
+  }
+  const long steps = std::strtol(argv[2], nullptr, 10);
+  if (steps < 0) {
+    std::fprintf(stderr, "step_bed: STEPS must be >= 0, got %s\n", argv[2]);
+    return 2;
+  }
+  rods::WorldState bed;
+  try {
+    bed = rods::loadWorldBinary(argv[1]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "step_bed: %s\n", e.what());
+    return 1;
+  }
+  rods::GraphOptions options;
+  options.threads = 1;
+  rods::GraphStepper stepper(bed.world, options, bed.contacts);
+  stepper.run(steps);
+  std::printf("%ld steps, state hash %016llx, %llu candidate pairs, %llu pair findings\n", steps,
+              static_cast<unsigned long long>(rods::stateHash(bed.world, stepper.contacts())),
+              static_cast<unsigned long long>(stepper.lastStats().candidate_pairs),
+              static_cast<unsigned long long>(stepper.pairFindings()));
+}
