@@ -117,7 +117,8 @@ inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const doubl
 // known before the first branch, so a pair's misses cost no branch each. Returns
 // segmentsCross(a's core, b's core), from the same side products.
 template <class Emit>
-[[gnu::always_inline]] inline bool forEachRodRodContact(const WorldShape& a, const WorldShape& b, double range, Emit&& emit) {
+[[gnu::always_inline]] inline bool forEachRodRodContact(const WorldShape& a, const WorldShape& b, double range,
+                                                        Emit&& emit) {
   TwoOffsets on_b, on_a;  // a's vertices against b's edge; b's vertices against a's edge
   twoVertexEdgeOffsets(a.vx, a.vy, b.vx, b.vy, b.inv_edge2, on_b);
   twoVertexEdgeOffsets(b.vx, b.vy, a.vx, a.vy, a.inv_edge2, on_a);
@@ -135,7 +136,8 @@ template <class Emit>
   const double r_sum = ra + rb;
   VertexEdgeHit hit;
   // vertexEdge's hit branch for vertex k of p (radius r_v) against q's edge (radius r_e).
-  auto fill = [&](const TwoOffsets& o, int k, const WorldShape& p, const WorldShape& q, double r_v, double r_e) {
+  auto fill = [&](const TwoOffsets& o, int k, const WorldShape& p, const WorldShape& q, double r_v,
+                  double r_e) {
     const double d2 = o.d2[k];
     const double dist = std::sqrt(d2);
     hit.delta = r_sum - dist;
