@@ -17,6 +17,9 @@ add_compile_options(-Wall -Wextra)
 # No errno from sqrt and friends: the hot loops' square roots compile to one instruction without a
 # branch around it. Results are the same bits (IEEE sqrt is exact); nothing here reads errno.
 add_compile_options(-fno-math-errno)
+# No fused multiply-add unless written: the SSE2 paths and their scalar references (and builds
+# with -march=native or on AArch64) then round the same way.
+add_compile_options(-ffp-contract=off)
 if(RODS_SANITIZE)
   add_compile_options(-fsanitize=${RODS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${RODS_SANITIZE})

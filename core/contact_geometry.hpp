@@ -144,9 +144,9 @@ template <class Emit>
     if (dist > 0.0) {
       const double inv_dist = 1.0 / dist;
       const double nx = o.dx[k] * inv_dist, ny = o.dy[k] * inv_dist;
-      const double along = (r_v * r_v - r_e * r_e + d2) * 0.5 * inv_dist;
+      const double to_point = (r_v * r_v - r_e * r_e + d2) * 0.5 * inv_dist;  // vertex to radical line
       hit.normal = Vec2(nx, ny);
-      hit.point = Vec2(p.vx[k] + nx * along, p.vy[k] + ny * along);
+      hit.point = Vec2(p.vx[k] + nx * to_point, p.vy[k] + ny * to_point);
     } else {
       const double s = std::sqrt(q.inv_edge2);
       hit.normal = Vec2(-(q.vy[1] - q.vy[0]) * s, (q.vx[1] - q.vx[0]) * s);

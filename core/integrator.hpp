@@ -46,8 +46,8 @@ struct Gear5 {
       r4[i] += 5 * r5[i];
     }
   }
-  static void predictOne(GearColumns& r, int i) { predictRange(r, i, i + 1); }
-  static void predictRange(GearColumns& r, int begin, int end) {
+  static void predictOne(GearColumns& r, int i) { predictColumns(r, i, i + 1); }
+  static void predictColumns(GearColumns& r, int begin, int end) {
     pascalRun(r[0].data(), r[1].data(), r[2].data(), r[3].data(), r[4].data(), r[5].data(), begin, end);
   }
   // force: the force (or torque), inv: inverse mass (or inertia), bias: extra acceleration
@@ -56,7 +56,8 @@ struct Gear5 {
     correctRun(r[0].data() + i, r[1].data() + i, r[2].data() + i, r[3].data() + i, r[4].data() + i,
                r[5].data() + i, &force, &inv, bias, h, 0, 1);
   }
-  void correctRange(GearColumns& r, const double* force, const double* inv, double bias, double h, int begin,
+  // h = dt^2 / 2 here (the free correctRange below takes dt).
+  void correctColumns(GearColumns& r, const double* force, const double* inv, double bias, double h, int begin,
                     int end) const {
     correctRun(r[0].data(), r[1].data(), r[2].data(), r[3].data(), r[4].data(), r[5].data(), force, inv, bias, h,
                begin, end);
@@ -95,7 +96,7 @@ struct VelocityVerlet {
 template <class Integrator>
 void predictRange(GearColumns& r, int begin, int end) {
   if constexpr (std::is_same_v<Integrator, Gear5>) {
-    Gear5::predictRange(r, begin, end);
+    Gear5::predictColumns(r, begin, end);
   } else {
     for (int i = begin; i < end; ++i) Integrator::predictOne(r, i);
   }
@@ -105,7 +106,7 @@ void correctRange(const Integrator& integrator, GearColumns& r, const double* fo
                   double bias, double dt, int begin, int end) {
   const double h = 0.5 * dt * dt;
   if constexpr (std::is_same_v<Integrator, Gear5>) {
-    integrator.correctRange(r, force, inv, bias, h, begin, end);
+    integrator.correctColumns(r, force, inv, bias, h, begin, end);
   } else {
     for (int i = begin; i < end; ++i) integrator.correctOne(r, force[i], inv[i], bias, h, i);
   }

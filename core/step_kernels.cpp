@@ -16,18 +16,15 @@ void WorldGeometry::layout(const World& w) {
   vx.resize(offset[n]);
   shape_info.clear();
   for (const Shape& s : w.shapes) {
-    double inv_e2 = 0.0, length = 0.0;
     WorldGeometry::ShapeInfo info{s.vertexCount(), s.edgeCount(), s.radius, 0.0, 0.0, {0, 0, 0, 0}};
     if (s.vertexCount() == 2) {
-      inv_e2 = 1.0 / (s.vertices[1] - s.vertices[0]).squaredNorm();
-      if (s.edgeCount() == 1) length = (s.vertices[1] - s.vertices[0]).norm();
+      info.inv_edge2 = 1.0 / (s.vertices[1] - s.vertices[0]).squaredNorm();
+      if (s.edgeCount() == 1) info.edge_length = (s.vertices[1] - s.vertices[0]).norm();
       info.body[0] = s.vertices[0].x();
       info.body[1] = s.vertices[0].y();
       info.body[2] = s.vertices[1].x();
       info.body[3] = s.vertices[1].y();
     }
-    info.inv_edge2 = inv_e2;
-    info.edge_length = length;
     shape_info.push_back(info);
   }
   vy.resize(offset[n]);

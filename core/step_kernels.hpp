@@ -20,7 +20,8 @@ struct WorldGeometry {
   std::vector<double> vx, vy;
   std::vector<Aabb> boxes;
 
-  // Sizes the buffers for the particles' shapes (call when particles were added).
+  // Sizes the buffers for the particles' shapes and copies the shapes' table below (call when
+  // particles or shapes were added or changed).
   void layout(const World& w);
   // Per shape: vertex and edge counts, radius, 1/|e|^2 for rods (filled by layout()).
   struct ShapeInfo {

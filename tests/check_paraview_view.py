@@ -49,7 +49,7 @@ class VirtualDisplay:
         self.proc = None
         self.display = os.environ.get("DISPLAY")
 
-    def start(self):
+    def start(self, settle=0.5):
         self.stop()
         for _ in range(20):
             n = random.randint(100, 30000)
@@ -62,7 +62,7 @@ class VirtualDisplay:
             while time.monotonic() < deadline and self.proc.poll() is None and not os.path.exists(socket):
                 time.sleep(0.1)
             if self.proc.poll() is None and os.path.exists(socket):
-                time.sleep(0.5)  # the socket is bound before the server accepts; a moment more
+                time.sleep(settle)  # the socket is bound before the server accepts; a moment more
                 self.display = f":{n}"
                 return
             self.stop()
@@ -85,9 +85,11 @@ atexit.register(screen.stop)
 
 def pvbatch(args):
     own = not os.environ.get("DISPLAY")
-    for attempt in range(3):
+    for attempt in range(5):
         if own and (screen.proc is None or screen.proc.poll() is not None):
-            screen.start()
+            # Longer each time: on a loaded machine (CI beside simulations) the new server took
+            # more than half a second to accept, three times running.
+            screen.start(settle=0.5 * 2 ** attempt)
         env = dict(os.environ, DISPLAY=screen.display)
         r = subprocess.run(cmd + args, capture_output=True, text=True, timeout=600, env=env)
         said = r.stdout + r.stderr

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -154,13 +155,16 @@ TEST_CASE("feature keys pack and unpack, and sort by pair first", "[geometry]") 
 
 namespace {
 
-bool sameBits(double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; }
+// The same bits, or both NaN (a NaN's payload may depend on operand order).
+bool sameBits(double x, double y) {
+  return std::memcmp(&x, &y, sizeof x) == 0 || (std::isnan(x) && std::isnan(y));
+}
 
 // forEachRodRodContact against the four vertexEdge calls it stands for, bit for bit, and its
 // crossing flag against segmentsCross.
 void checkRodRodPath(const std::vector<double>& ax, const std::vector<double>& ay, const std::vector<double>& bx,
-                     const std::vector<double>& by, double inv_a, double inv_b, double r, double range) {
-  const WorldShape a{ax.data(), ay.data(), 2, 1, r, inv_a}, b{bx.data(), by.data(), 2, 1, r, inv_b};
+                     const std::vector<double>& by, double inv_a, double inv_b, double ra, double rb, double range) {
+  const WorldShape a{ax.data(), ay.data(), 2, 1, ra, inv_a}, b{bx.data(), by.data(), 2, 1, rb, inv_b};
   REQUIRE(isRodShape(a));
   std::vector<Hit> fast;
   const bool cross = forEachRodRodContact(a, b, range, [&](int o, int v, int e, const VertexEdgeHit& h) {
@@ -169,10 +173,10 @@ void checkRodRodPath(const std::vector<double>& ax, const std::vector<double>& a
   std::vector<Hit> slow;
   const Vec2 a0(ax[0], ay[0]), a1(ax[1], ay[1]), b0(bx[0], by[0]), b1(bx[1], by[1]);
   VertexEdgeHit h;
-  if (vertexEdge(a0, b0, b1 - b0, inv_b, r, r, range, h)) slow.push_back({0, 0, 0, h});
-  if (vertexEdge(a1, b0, b1 - b0, inv_b, r, r, range, h)) slow.push_back({0, 1, 0, h});
-  if (vertexEdge(b0, a0, a1 - a0, inv_a, r, r, range, h)) slow.push_back({1, 0, 0, h});
-  if (vertexEdge(b1, a0, a1 - a0, inv_a, r, r, range, h)) slow.push_back({1, 1, 0, h});
+  if (vertexEdge(a0, b0, b1 - b0, inv_b, ra, rb, range, h)) slow.push_back({0, 0, 0, h});
+  if (vertexEdge(a1, b0, b1 - b0, inv_b, ra, rb, range, h)) slow.push_back({0, 1, 0, h});
+  if (vertexEdge(b0, a0, a1 - a0, inv_a, rb, ra, range, h)) slow.push_back({1, 0, 0, h});
+  if (vertexEdge(b1, a0, a1 - a0, inv_a, rb, ra, range, h)) slow.push_back({1, 1, 0, h});
   CHECK(cross == segmentsCross(a0, a1, b0, b1));
   REQUIRE(fast.size() == slow.size());
   for (std::size_t k = 0; k < fast.size(); ++k) {
@@ -200,7 +204,9 @@ TEST_CASE("rod-rod fast path: the same bits as the vertex-edge tests", "[geometr
     std::vector<double> ax{-2 * std::cos(ta), 2 * std::cos(ta)}, ay{-2 * std::sin(ta), 2 * std::sin(ta)};
     std::vector<double> bx{cx - 2 * std::cos(tb), cx + 2 * std::cos(tb)}, by{cy - 2 * std::sin(tb), cy + 2 * std::sin(tb)};
     const double range = trial % 2 == 0 ? 0.0 : 0.05;
-    checkRodRodPath(ax, ay, bx, by, inv_e2, inv_e2, 0.5, range);
+    // Every third pair has unequal radii: r_v and r_e then differ between the two owners.
+    const double rb = trial % 3 == 0 ? 0.3 : 0.5;
+    checkRodRodPath(ax, ay, bx, by, inv_e2, inv_e2, 0.5, rb, range);
     if (segmentsCross(Vec2(ax[0], ay[0]), Vec2(ax[1], ay[1]), Vec2(bx[0], by[0]), Vec2(bx[1], by[1]))) ++crossings;
     VertexEdgeHit h;
     hits += vertexEdge(Vec2(bx[0], by[0]), Vec2(ax[0], ay[0]), Vec2(ax[1] - ax[0], ay[1] - ay[0]), inv_e2, 0.5, 0.5,
@@ -209,7 +215,13 @@ TEST_CASE("rod-rod fast path: the same bits as the vertex-edge tests", "[geometr
   CHECK(hits > 200);       // the sample has contacts
   CHECK(crossings > 200);  // and crossing cores
   // A vertex exactly on the other core: no distance direction, the edge normal is used.
-  checkRodRodPath({0, 4}, {0, 0}, {2, 2}, {0, 4}, inv_e2, inv_e2, 0.5, 0.0);
+  checkRodRodPath({0, 4}, {0, 0}, {2, 2}, {0, 4}, inv_e2, inv_e2, 0.5, 0.5, 0.0);
   // A rod end on a wall (one long edge).
-  checkRodRodPath({0, 4}, {0.9, 0.9}, {-50, 50}, {0, 0}, inv_e2, 1.0 / 10000.0, 0.5, 0.0);
+  checkRodRodPath({0, 4}, {0.9, 0.9}, {-50, 50}, {0, 0}, inv_e2, 1.0 / 10000.0, 0.5, 0.5, 0.0);
+  // Collinear rods end to end: zero side products, no crossing; a touch at the ends.
+  checkRodRodPath({0, 4}, {0, 0}, {4.9, 8.9}, {0, 0}, inv_e2, inv_e2, 0.5, 0.5, 0.0);
+  // A vertex on the other core's line beyond its end: t clamps to 1, side product zero.
+  checkRodRodPath({0, 4}, {0, 0}, {4.5, 4.5}, {0, 4}, inv_e2, inv_e2, 0.5, 0.5, 0.0);
+  // A NaN coordinate (a blown-up rod): reported as vertexEdge reports it.
+  checkRodRodPath({0, 4}, {0, 0}, {std::nan(""), 2}, {0.8, 0.8}, inv_e2, inv_e2, 0.5, 0.5, 0.0);
 }
