@@ -153,6 +153,8 @@ template <class Emit>
       hit.point = Vec2(p.vx[k] + hit.normal.x() * r_v, p.vy[k] + hit.normal.y() * r_v);
     }
   };
+  // Written out four times on purpose: a loop over the hit bits with one emit site was measured
+  // slower (34 M more instructions in 200 steps of a 6000-rod bed, bench/README.md).
   if (hits & 1u) {
     fill(on_b, 0, a, b, ra, rb);
     emit(0, 0, 0, hit);

@@ -282,5 +282,11 @@ def save(fig, out, tight=True):
     if os.path.getsize(out) > 1_000_000:
         from PIL import Image
         with Image.open(out) as im:
-            small = im.convert("RGB").quantize(256)
-        small.save(out, optimize=True)
+            rgb = im.convert("RGB")
+        rgb.quantize(256).save(out, optimize=True)
+        # Still large (a tall grid of packings): fewer pixels, in proportion, to about 1.2 MB.
+        size = os.path.getsize(out)
+        if size > 1_500_000:
+            scale = (1_200_000 / size) ** 0.5
+            shape = (max(1, int(rgb.width * scale)), max(1, int(rgb.height * scale)))
+            rgb.resize(shape, Image.LANCZOS).quantize(256).save(out, optimize=True)
