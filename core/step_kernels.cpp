@@ -129,18 +129,27 @@ inline void setGeometry(Contact& c, int owner, const VertexEdgeHit& h) {
 
 bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                         std::size_t begin, std::size_t end, double range, std::vector<Contact>& contacts,
-                        NarrowphaseStats& stats) {
+                        std::vector<SpringRecord>& tail, NarrowphaseStats& stats) {
   const std::size_t old_count = contacts.size();
   std::size_t next = 0;
   bool same = true;
+  tail.clear();
+  std::size_t cursor = 0;  // into tail: keys come in ascending order
   forEachContactOfPairs(w, g, pairs, begin, end, range, stats,
                         [&](std::uint64_t key, int a, int b, int owner, const VertexEdgeHit& h) {
+                          if (same && (next >= old_count || contacts[next].key != key)) {
+                            same = false;
+                            for (std::size_t k = next; k < old_count; ++k)
+                              tail.push_back({contacts[k].key, contacts[k].xi_x, contacts[k].xi_y});
+                          }
                           if (next >= old_count) contacts.emplace_back();  // (grown only past the old end)
                           Contact& c = contacts[next++];
-                          if (c.key != key || next > old_count) {
-                            same = false;
+                          if (!same) {
                             c.key = key;
-                            c.xi_x = c.xi_y = 0.0;
+                            while (cursor < tail.size() && tail[cursor].key < key) ++cursor;
+                            const bool kept = cursor < tail.size() && tail[cursor].key == key;
+                            c.xi_x = kept ? tail[cursor].xi_x : 0.0;
+                            c.xi_y = kept ? tail[cursor].xi_y : 0.0;
                           }
                           c.a = a;
                           c.b = b;

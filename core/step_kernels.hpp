@@ -85,13 +85,21 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
                  std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
                  NarrowphaseStats& stats);
 
-// narrowphase() into the last step's contact list, rewritten in place: a feature found at the
-// index where the list had the same key keeps that entry's spring (xi, as the last force pass
-// left it), any other starts without one. Returns true when every key matched and the count is
-// unchanged: then the springs are all in place and lists indexed by contact still hold.
+// A tangential spring by its contact's key: what a contact carries from one step to the next.
+struct SpringRecord {
+  std::uint64_t key;
+  double xi_x, xi_y;
+};
+
+// narrowphase() into the last step's contact list, rewritten in place. While the keys come in as
+// the list had them, every entry keeps its spring (xi, as the last force pass left it). From the
+// first key that differs on, the rest of the old list is set aside in `tail` (scratch) and each
+// new contact takes the spring of the same key from it, or none: so every contact whose key was in
+// the old list keeps its spring. Returns true when every key matched and the count is unchanged:
+// then lists indexed by contact still hold.
 bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                         std::size_t begin, std::size_t end, double range, std::vector<Contact>& contacts,
-                        NarrowphaseStats& stats);
+                        std::vector<SpringRecord>& tail, NarrowphaseStats& stats);
 
 // Removes from `pairs` (id pairs, sorted; the order is kept) the rod-rod pairs whose cores are
 // farther apart than their sweep radii plus `margin` along the normal or the direction of one

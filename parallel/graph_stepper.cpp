@@ -39,11 +39,6 @@ using Node = tbb::flow::continue_node<tbb::flow::continue_msg>;
 using laws::CundallStrack;
 using laws::NoFriction;
 
-struct SpringRecord {
-  std::uint64_t key;
-  double xi_x, xi_y;
-};
-
 // Everything one band owns. Particles are owned by the band of their box's lower edge.
 struct Band {
   int row0 = 0, row1 = 0;
@@ -59,10 +54,10 @@ struct Band {
   // of the band below ("low"); entries are contact index * 2 + (particle is b).
   std::vector<std::int32_t> own_start, own_ref, low_start, low_ref;
   std::vector<std::int32_t> endpoint_code;  // scratch of narrow(): list and slot per endpoint
-  std::vector<SpringRecord> springs_prev, springs_next;
-  // The narrowphase rewrites `contacts` in place. While the pairs are kept and it finds exactly
-  // the last step's keys again (most steps of a slow deposition), the incidence lists still hold
-  // and every spring is already in its contact: no rebuild, no lookup.
+  std::vector<SpringRecord> tail;  // scratch of narrow(): the old contacts past the first new key
+  // The narrowphase rewrites `contacts` in place and carries the springs of the keys it finds
+  // again. While the pairs are kept and it finds exactly the last step's keys (most steps of a
+  // slow deposition), the incidence lists still hold too: no rebuild, no lookup.
   bool same_contacts = false;
   std::int32_t bad_particle = -1;  // non-finite or outside the box after predict
   double max_move = 0;             // largest vertex displacement of an owned particle since the pairs were found
@@ -101,8 +96,12 @@ struct GraphStepper::Impl {
   std::vector<Aabb> grown;              // boxes grown by skin / 2, for the broadphase
   std::vector<double> ref_x, ref_y, ref_th;  // each particle's pose when its pairs were found
   std::vector<double> vertex_reach;     // per shape: the farthest vertex from the centre
-  std::vector<std::int32_t> spring_band, spring_begin, spring_count;  // -1: import buffer
-  std::vector<SpringRecord> imported_springs;
+  // The springs by owner particle (its mobile end), for the steps that find pairs: contacts may
+  // then move from one band's list to another's. Taken from the bands' contacts before their
+  // narrowphase, or after a layout from `merged` (then `springs_from_merged`).
+  std::vector<std::int32_t> spring_begin, spring_count;
+  std::vector<SpringRecord> owned_springs;
+  bool springs_from_merged = false;
   std::unique_ptr<tbb::global_control> allow_oversubscription;  // threads > cores (tests)
   tbb::task_arena arena;
   std::unique_ptr<tbb::flow::graph> graph;
@@ -132,6 +131,8 @@ struct GraphStepper::Impl {
     return Aabb{b.x0 - g, b.y0 - g, b.x1 + g, b.y1 + g};
   }
   void importSprings();
+  template <class ForEachContact>
+  void bucketSprings(ForEachContact&& each);
   void mergeContacts();
   template <class Integrator, class Tangential, bool kCohesion>
   void buildGraph(const Integrator& integrator);
@@ -274,7 +275,6 @@ bool GraphStepper::Impl::appendParticles() {
   }
   band_of.resize(n, -1);
   slot_of.resize(n, -1);
-  spring_band.resize(n, -1);
   spring_begin.resize(n, 0);
   spring_count.resize(n, 0);
   for (int i = n_old; i < n; ++i) {
@@ -312,27 +312,43 @@ void GraphStepper::Impl::decidePairFinding() {
   find_pairs = !pairs_current || !(moved < 0.5 * skin * (1.0 - 1e-9));
   if (find_pairs) ++pair_findings;
   pairs_current = true;
+  // The bands still hold the last step's contacts, with the springs its force pass left.
+  if (find_pairs && features.friction && !springs_from_merged)
+    bucketSprings([&](auto&& f) {
+      for (const Band& band : bands)
+        for (const Contact& c : band.contacts) f(c);
+    });
+  springs_from_merged = false;
 }
 
 void GraphStepper::Impl::importSprings() {
+  bucketSprings([&](auto&& f) {
+    for (const Contact& c : merged) f(c);
+  });
+  springs_from_merged = true;
+}
+
+// Buckets the springs of the contacts that each(f) visits by their owner, keeping their order.
+template <class ForEachContact>
+void GraphStepper::Impl::bucketSprings(ForEachContact&& each) {
   const ParticleStore& p = w.particles;
   const int n = p.size();
-  spring_band.assign(n, -1);
   spring_begin.assign(n, 0);
   spring_count.assign(n, 0);
-  imported_springs.clear();
+  owned_springs.clear();
   if (!features.friction) return;
-  // Bucket the world's springs by their mobile particle ("spring owner"), keeping key order.
   auto owner = [&](const Contact& c) { return c.a >= p.first_mobile ? c.a : c.b; };
-  for (const Contact& c : merged) ++spring_count[owner(c)];
+  each([&](const Contact& c) { ++spring_count[owner(c)]; });
   int sum = 0;
   for (int i = 0; i < n; ++i) {
     spring_begin[i] = sum;
     sum += spring_count[i];
   }
-  imported_springs.resize(sum);
-  std::vector<int> fill(spring_begin);
-  for (const Contact& c : merged) imported_springs[fill[owner(c)]++] = {c.key, c.xi_x, c.xi_y};
+  owned_springs.resize(sum);
+  std::vector<int>& fill = spring_count;  // cursors from each list's start, restored below
+  for (int i = 0; i < n; ++i) fill[i] = spring_begin[i];
+  each([&](const Contact& c) { owned_springs[fill[owner(c)]++] = {c.key, c.xi_x, c.xi_y}; });
+  for (int i = 0; i < n; ++i) spring_count[i] = fill[i] - spring_begin[i];
 }
 
 void GraphStepper::Impl::mergeContacts() {
@@ -471,7 +487,8 @@ void GraphStepper::Impl::narrow(int b) {
   const int first_mobile = w.particles.first_mobile;
   band.stats = NarrowphaseStats{};
   const bool same_keys = narrowphaseInPlace(w, geometry, band.pairs.data(), 0, band.pairs.size(),
-                                            w.params.detectionRange(), band.contacts, band.stats);
+                                            w.params.detectionRange(), band.contacts, band.tail,
+                                            band.stats);
   // Ownership (the slots below) changes only when pairs are found; then the lists are built anew.
   band.same_contacts = same_keys && !find_pairs;
   if (band.same_contacts) return;
@@ -520,13 +537,13 @@ void GraphStepper::Impl::narrow(int b) {
 
 void GraphStepper::Impl::springs(int b) {
   Band& band = bands[b];
-  if (band.same_contacts) return;  // every spring is where the last force pass left it
+  // With the pairs kept, the narrowphase carried every spring: a pair, and its contacts, stay in
+  // one band's list.
+  if (band.same_contacts || !find_pairs) return;
   const int first_mobile = w.particles.first_mobile;
   for (Contact& c : band.contacts) {
     const std::int32_t owner = c.a >= first_mobile ? c.a : c.b;
-    const int sb = spring_band[owner];
-    const SpringRecord* rec = (sb < 0 ? imported_springs.data() : bands[sb].springs_prev.data()) +
-                              spring_begin[owner];
+    const SpringRecord* rec = owned_springs.data() + spring_begin[owner];
     for (int k = 0; k < spring_count[owner]; ++k)  // a particle's handful of contacts
       if (rec[k].key == c.key) {
         c.xi_x = rec[k].xi_x;
@@ -550,10 +567,7 @@ void GraphStepper::Impl::cohesion(int b) {
 void GraphStepper::Impl::gather(int b) {
   Band& band = bands[b];
   ParticleStore& p = w.particles;
-  const int first_mobile = p.first_mobile;
   const Band* above = b + 1 < layout.bandCount() ? &bands[b + 1] : nullptr;
-  const bool friction = features.friction;
-  if (friction) band.springs_next.clear();
   for (std::size_t s = 0; s < band.owned_next.size(); ++s) {
     const std::int32_t i = band.owned_next[s];
     // Merge this band's and the upper band's key-ordered lists: the serial key order exactly.
@@ -562,7 +576,6 @@ void GraphStepper::Impl::gather(int b) {
     const std::int32_t* v = above ? above->low_ref.data() + above->low_start[s] : nullptr;
     const std::int32_t* v_end = above ? above->low_ref.data() + above->low_start[s + 1] : nullptr;
     double fx = 0.0, fy = 0.0, tau = 0.0;
-    const int spring_start = friction ? static_cast<int>(band.springs_next.size()) : 0;
     while (u != u_end || v != v_end) {
       const Contact* c;
       std::int32_t ref;
@@ -582,8 +595,6 @@ void GraphStepper::Impl::gather(int b) {
         fy -= c->fy;
         tau += c->tau_b;
       }
-      if (friction && (((ref & 1) == 0) == (c->a >= first_mobile)))  // i owns this spring
-        band.springs_next.push_back({c->key, c->xi_x, c->xi_y});
     }
     p.fx[i] = fx;
     p.fy[i] = fy;
@@ -591,11 +602,6 @@ void GraphStepper::Impl::gather(int b) {
     const std::size_t touching = (u_end - band.own_ref.data() - band.own_start[s]) +
                                  (above ? (v_end - above->low_ref.data() - above->low_start[s]) : 0);
     p.contact_count[i] = static_cast<std::uint16_t>(std::min<std::size_t>(touching, 65535));
-    if (friction) {
-      spring_band[i] = b;
-      spring_begin[i] = spring_start;
-      spring_count[i] = static_cast<int>(band.springs_next.size()) - spring_start;
-    }
   }
 }
 
@@ -762,14 +768,13 @@ std::size_t GraphStepper::memoryBytes() const {
   for (int k = 0; k < kGearOrder; ++k) total += bytes(p.x[k]) + bytes(p.y[k]) + bytes(p.th[k]);
   total += bytes(m.merged);
   total += bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy) + bytes(m.geometry.boxes);
-  total += bytes(m.band_of) + bytes(m.slot_of) + bytes(m.spring_band) + bytes(m.spring_begin) +
-           bytes(m.spring_count) + bytes(m.imported_springs) + bytes(m.next_band) + bytes(m.grown) +
+  total += bytes(m.band_of) + bytes(m.slot_of) + bytes(m.spring_begin) +
+           bytes(m.spring_count) + bytes(m.owned_springs) + bytes(m.next_band) + bytes(m.grown) +
            bytes(m.ref_x) + bytes(m.ref_y) + bytes(m.ref_th);
   for (const Band& b : m.bands)
     total += bytes(b.owned) + bytes(b.owned_next) + bytes(b.far_movers) + bytes(b.members) +
              bytes(b.pairs) + bytes(b.contacts) + bytes(b.own_start) + bytes(b.own_ref) +
-             bytes(b.low_start) + bytes(b.low_ref) + bytes(b.endpoint_code) + bytes(b.springs_prev) +
-             bytes(b.springs_next) +
+             bytes(b.low_start) + bytes(b.low_ref) + bytes(b.endpoint_code) + bytes(b.tail) +
              b.finder.memoryBytes();
   return total;
 }
@@ -811,7 +816,6 @@ void GraphStepper::step() {
     an.rod_pairs += b.rod_pairs;
     an.wall_pairs += b.wall_pairs;
     b.owned.swap(b.owned_next);
-    if (m.features.friction) b.springs_prev.swap(b.springs_next);
     m.relayout_wanted |= b.left_domain;
   }
   // Bands drift out of balance as the deposit grows: lay out again when one holds twice its share.
