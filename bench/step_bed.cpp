@@ -1,6 +1,8 @@
 // Steps a saved bed on one thread and prints its state hash: the program that callgrind profiles
 // for bench/README.md's instruction counts (instructions per step = (run with S steps - run with
-// 0 steps) / S, so loading the bed cancels out). Usage: step_bed BED.bin STEPS
+// 0 steps) / S, so loading the bed cancels out), and the stepper's bytes per rod by part.
+// Usage: step_bed BED.bin STEPS
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -34,4 +36,8 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(rods::stateHash(bed.world, stepper.contacts())),
               static_cast<unsigned long long>(stepper.lastStats().candidate_pairs),
               static_cast<unsigned long long>(stepper.pairFindings()));
+  const double mobile = std::max(1, bed.world.particles.mobileCount());
+  std::printf("bytes per mobile rod: %.0f =", double(stepper.memoryBytes()) / mobile);
+  for (const auto& [part, b] : stepper.memoryParts()) std::printf(" %s %.0f", part.c_str(), double(b) / mobile);
+  std::printf("\n");
 }

@@ -760,22 +760,35 @@ std::size_t bytes(const std::vector<T>& v) {
 }
 }  // namespace
 
-std::size_t GraphStepper::memoryBytes() const {
+std::vector<std::pair<std::string, std::size_t>> GraphStepper::memoryParts() const {
   const Impl& m = *impl_;
   const ParticleStore& p = m.w.particles;
-  std::size_t total = bytes(p.id) + bytes(p.shape) + bytes(p.inv_mass) + bytes(p.inv_inertia) +
-                      bytes(p.mass) + bytes(p.fx) + bytes(p.fy) + bytes(p.tau);
-  for (int k = 0; k < kGearOrder; ++k) total += bytes(p.x[k]) + bytes(p.y[k]) + bytes(p.th[k]);
-  total += bytes(m.merged);
-  total += bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy) + bytes(m.geometry.boxes);
-  total += bytes(m.band_of) + bytes(m.slot_of) + bytes(m.spring_begin) +
-           bytes(m.spring_count) + bytes(m.owned_springs) + bytes(m.next_band) + bytes(m.grown) +
-           bytes(m.ref_x) + bytes(m.ref_y) + bytes(m.ref_th);
-  for (const Band& b : m.bands)
-    total += bytes(b.owned) + bytes(b.owned_next) + bytes(b.far_movers) + bytes(b.members) +
-             bytes(b.pairs) + bytes(b.contacts) + bytes(b.own_start) + bytes(b.own_ref) +
-             bytes(b.low_start) + bytes(b.low_ref) + bytes(b.endpoint_code) + bytes(b.tail) +
-             b.finder.memoryBytes();
+  std::size_t particles = bytes(p.id) + bytes(p.shape) + bytes(p.inv_mass) + bytes(p.inv_inertia) +
+                          bytes(p.mass) + bytes(p.fx) + bytes(p.fy) + bytes(p.tau) + bytes(p.contact_count);
+  for (int k = 0; k < kGearOrder; ++k) particles += bytes(p.x[k]) + bytes(p.y[k]) + bytes(p.th[k]);
+  const std::size_t geometry = bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy) +
+                               bytes(m.geometry.boxes);
+  const std::size_t skin = bytes(m.next_band) + bytes(m.grown) + bytes(m.ref_x) + bytes(m.ref_y) + bytes(m.ref_th);
+  std::size_t ownership = bytes(m.band_of) + bytes(m.slot_of);
+  std::size_t springs = bytes(m.spring_begin) + bytes(m.spring_count) + bytes(m.owned_springs);
+  std::size_t contacts = bytes(m.merged), pairs = 0, incidence = 0, finder = 0;
+  for (const Band& b : m.bands) {
+    ownership += bytes(b.owned) + bytes(b.owned_next) + bytes(b.far_movers) + bytes(b.members);
+    pairs += bytes(b.pairs);
+    contacts += bytes(b.contacts);
+    incidence += bytes(b.own_start) + bytes(b.own_ref) + bytes(b.low_start) + bytes(b.low_ref) +
+                 bytes(b.endpoint_code);
+    springs += bytes(b.tail);
+    finder += b.finder.memoryBytes();
+  }
+  return {{"particles", particles}, {"geometry", geometry}, {"skin", skin},
+          {"ownership", ownership}, {"pairs", pairs}, {"finder", finder},
+          {"contacts", contacts}, {"incidence", incidence}, {"springs", springs}};
+}
+
+std::size_t GraphStepper::memoryBytes() const {
+  std::size_t total = 0;
+  for (const auto& part : memoryParts()) total += part.second;
   return total;
 }
 

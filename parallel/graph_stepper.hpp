@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "band_layout.hpp"
@@ -72,6 +73,8 @@ class GraphStepper {
   int bandCount() const;
   // Heap bytes held by the particle arrays, the contacts and the stepper's buffers.
   std::size_t memoryBytes() const;
+  // memoryBytes() by part ("particles", "contacts", ...), in a fixed order; they sum to it.
+  std::vector<std::pair<std::string, std::size_t>> memoryParts() const;
   int threads() const { return threads_; }
   // How many steps found their candidate pairs (the others reused them), since construction.
   std::uint64_t pairFindings() const;

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "feeder.hpp"
@@ -316,4 +317,28 @@ TEST_CASE("particles added during the run (the feed) keep graph and serial ident
     return stateHash(w, g ? g->contacts() : s->contacts());
   };
   CHECK(run(true) == run(false));
+}
+
+TEST_CASE("memory by part: the parts sum to memoryBytes and hold what the state needs", "[graph]") {
+  World w = kickedPile(300, 1e3, 0.5);
+  GraphOptions o;
+  o.threads = 2;
+  o.bands_per_thread = 2;
+  GraphStepper g(w, o);
+  g.run(50);
+  const ContactList& contacts = g.contacts();  // merged: the state's copy is now held too
+  REQUIRE(!contacts.empty());
+  std::size_t sum = 0;
+  std::map<std::string, std::size_t> part;
+  for (const auto& [name, bytes] : g.memoryParts()) {
+    sum += bytes;
+    part[name] = bytes;
+  }
+  CHECK(sum == g.memoryBytes());
+  CHECK(part.size() == 9);
+  // The bands' contacts and the merged copy, each at least the list itself.
+  CHECK(part["contacts"] >= 2 * contacts.size() * sizeof(Contact));
+  // Gear's 6 columns of x, y and theta per particle, and the forces.
+  CHECK(part["particles"] >= std::size_t(w.particles.size()) * (18 + 3) * sizeof(double));
+  CHECK(part["springs"] > 0);  // the springs by owner, from the last step that found pairs
 }
