@@ -29,6 +29,9 @@ void WorldGeometry::layout(const World& w) {
   }
   vy.resize(offset[n]);
   boxes.resize(n);
+  rods_only = std::all_of(shape_info.begin(), shape_info.end(), [](const ShapeInfo& s) {
+    return s.vertex_count == 2 && s.edge_count == 1 && s.inv_edge2 > 0.0;
+  });
 }
 
 double broadphaseSweepDiameter(const World& w) {
@@ -89,6 +92,30 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
                            std::size_t begin, std::size_t end, double range, NarrowphaseStats& stats,
                            Store&& store) {
   const double in_range = w.params.contactRange();
+  auto emitFor = [&](std::uint32_t id_a, std::uint32_t id_b, int a, int b) {
+    return [&, id_a, id_b, a, b](int owner, int vertex, int edge, const VertexEdgeHit& h) {
+      store(FeatureKey::pack(id_a, id_b, owner, vertex, edge), a, b, owner, h);
+      stats.max_overlap = std::max(stats.max_overlap, h.delta);
+      if (h.delta >= -in_range) ++stats.contacts;  // not the pairs detected just beyond d_c
+    };
+  };
+  if (g.rods_only) {  // nearly every scene: rods in a box of rod-shaped walls
+    const std::uint32_t* shape = w.particles.shape.data();
+    const WorldGeometry::ShapeInfo* info = g.shape_info.data();
+    const Aabb* boxes = g.boxes.data();
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t id_a = static_cast<std::uint32_t>(pairs[k] >> 32);
+      const std::uint32_t id_b = static_cast<std::uint32_t>(pairs[k]);
+      const int a = static_cast<int>(id_a), b = static_cast<int>(id_b);  // ids are indices
+      if (!boxes[a].overlaps(boxes[b])) continue;  // as below
+      const WorldGeometry::ShapeInfo& ia = info[shape[a]];
+      const WorldGeometry::ShapeInfo& ib = info[shape[b]];
+      const WorldShape sa{g.vx.data() + 2 * a, g.vy.data() + 2 * a, 2, 1, ia.radius, ia.inv_edge2};
+      const WorldShape sb{g.vx.data() + 2 * b, g.vy.data() + 2 * b, 2, 1, ib.radius, ib.inv_edge2};
+      if (forEachRodRodContact(sa, sb, range, emitFor(id_a, id_b, a, b))) ++stats.core_crossings;
+    }
+    return;
+  }
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t id_a = static_cast<std::uint32_t>(pairs[k] >> 32);
     const std::uint32_t id_b = static_cast<std::uint32_t>(pairs[k]);
@@ -97,11 +124,7 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
     // now cannot touch, and are skipped for four comparisons.
     if (!g.boxes[a].overlaps(g.boxes[b])) continue;
     const WorldShape sa = g.shapeOf(w, a), sb = g.shapeOf(w, b);
-    auto emit = [&](int owner, int vertex, int edge, const VertexEdgeHit& h) {
-      store(FeatureKey::pack(id_a, id_b, owner, vertex, edge), a, b, owner, h);
-      stats.max_overlap = std::max(stats.max_overlap, h.delta);
-      if (h.delta >= -in_range) ++stats.contacts;  // not the pairs detected just beyond d_c
-    };
+    auto emit = emitFor(id_a, id_b, a, b);
     if (isRodShape(sa) && isRodShape(sb)) {  // nearly every pair: rods and walls
       if (forEachRodRodContact(sa, sb, range, emit)) ++stats.core_crossings;
       continue;

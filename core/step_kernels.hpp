@@ -31,6 +31,9 @@ struct WorldGeometry {
     double body[4];      // body-frame vertices x0, y0, x1, y1 of a 2-vertex shape (rods, walls)
   };
   std::vector<ShapeInfo> shape_info;
+  // Every shape is a rod (two vertices, one edge; walls are rods too): particle i's vertices are
+  // then 2i and 2i + 1, and the narrowphase takes its rod-rod path without asking.
+  bool rods_only = false;
 
   WorldShape shapeOf(const World& w, int i) const {
     const ShapeInfo& s = shape_info[w.particles.shape[i]];
