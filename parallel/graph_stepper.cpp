@@ -576,31 +576,31 @@ void GraphStepper::Impl::gather(int b) {
     const std::int32_t* v = above ? above->low_ref.data() + above->low_start[s] : nullptr;
     const std::int32_t* v_end = above ? above->low_ref.data() + above->low_start[s + 1] : nullptr;
     double fx = 0.0, fy = 0.0, tau = 0.0;
-    while (u != u_end || v != v_end) {
-      const Contact* c;
-      std::int32_t ref;
-      if (v == v_end || (u != u_end && band.contacts[*u >> 1].key < above->contacts[*v >> 1].key)) {
-        ref = *u++;
-        c = &band.contacts[ref >> 1];
-      } else {
-        ref = *v++;
-        c = &above->contacts[ref >> 1];
-      }
+    auto add = [&](const Contact& c, std::int32_t ref) {
       if ((ref & 1) == 0) {
-        fx += c->fx;
-        fy += c->fy;
-        tau += c->tau_a;
+        fx += c.fx;
+        fy += c.fy;
+        tau += c.tau_a;
       } else {
-        fx -= c->fx;
-        fy -= c->fy;
-        tau += c->tau_b;
+        fx -= c.fx;
+        fy -= c.fy;
+        tau += c.tau_b;
+      }
+    };
+    const std::size_t touching = (u_end - u) + (v_end - v);
+    while (v != v_end) {
+      if (u != u_end && band.contacts[*u >> 1].key < above->contacts[*v >> 1].key) {
+        add(band.contacts[*u >> 1], *u);
+        ++u;
+      } else {
+        add(above->contacts[*v >> 1], *v);
+        ++v;
       }
     }
+    for (; u != u_end; ++u) add(band.contacts[*u >> 1], *u);  // most particles: no contact above
     p.fx[i] = fx;
     p.fy[i] = fy;
     p.tau[i] = tau;
-    const std::size_t touching = (u_end - band.own_ref.data() - band.own_start[s]) +
-                                 (above ? (v_end - above->low_ref.data() - above->low_start[s]) : 0);
     p.contact_count[i] = static_cast<std::uint16_t>(std::min<std::size_t>(touching, 65535));
   }
 }
