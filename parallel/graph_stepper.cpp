@@ -409,15 +409,17 @@ void GraphStepper::Impl::predict(int b) {
       const double move = std::max(std::abs(cx - ref_x[i]), std::abs(cy - ref_y[i])) +
                           vertex_reach[p.shape[i]] * std::abs(p.th[0][i] - ref_th[i]);
       max_move = std::max(max_move, move);
-      const bool finite = std::isfinite(box.x0) && std::isfinite(box.y0) && std::isfinite(box.x1) &&
-                          std::isfinite(box.y1);
+      // Inside the (finite) domain means finite too: the four isfinite tests only for the rest.
+      const bool in_domain = box.y1 <= domain.y1 && box.y0 >= domain.y0 && box.x0 >= domain.x0 && box.x1 <= domain.x1;
+      const bool finite = in_domain || (std::isfinite(box.x0) && std::isfinite(box.y0) &&
+                                        std::isfinite(box.x1) && std::isfinite(box.y1));
       if (!finite || (has_box && (cx < box_limits.x0 || cx > box_limits.x1 || cy < box_limits.y0))) {
         if (band.bad_particle < 0) band.bad_particle = i;
         next_band[i] = b;  // keep the bookkeeping consistent; the step reports the error
         continue;
       }
       // Outside the domain the cells clamp (still correct) but the bands lose their balance.
-      band.left_domain |= box.y1 > domain.y1 || box.y0 < domain.y0 || box.x0 < domain.x0 || box.x1 > domain.x1;
+      band.left_domain |= !in_domain;
       const int nb = layout.bandOfY(grow(box).y0);
       next_band[i] = nb;
       if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
