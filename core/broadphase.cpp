@@ -21,9 +21,14 @@ CellGrid CellGrid::covering(const Aabb& g, double h, double max_cells) {
 }
 
 void CellPairFinder::findPairs(const CellGrid& grid, int row0, int row1,
-                               const std::vector<Aabb>& boxes, const std::int32_t* members,
-                               std::size_t member_count, const std::uint32_t* ids,
-                               int first_mobile, std::vector<std::uint64_t>& pairs) {
+                               const std::vector<Aabb>& boxes, double grow_by,
+                               const std::int32_t* members, std::size_t member_count,
+                               const std::uint32_t* ids, int first_mobile,
+                               std::vector<std::uint64_t>& pairs) {
+  auto box = [&boxes, grow_by](int i) {
+    const Aabb& b = boxes[i];
+    return Aabb{b.x0 - grow_by, b.y0 - grow_by, b.x1 + grow_by, b.y1 + grow_by};
+  };
   const std::size_t first_pair = pairs.size();
   const int nx = grid.nx;
   const int rows = row1 - row0;
@@ -31,7 +36,7 @@ void CellPairFinder::findPairs(const CellGrid& grid, int row0, int row1,
   range_.resize(4 * member_count);
   cell_start_.assign(static_cast<std::size_t>(nx) * rows + 1, 0);
   for (std::size_t m = 0; m < member_count; ++m) {
-    const Aabb& b = boxes[members[m]];
+    const Aabb b = box(members[m]);
     std::int32_t* r = &range_[4 * m];
     // Cell indices are clamped into the grid (monotonically), so the home-cell rule stays exact.
     const int cy0 = grid.cellY(b.y0), cy1 = grid.cellY(b.y1);
@@ -60,11 +65,11 @@ void CellPairFinder::findPairs(const CellGrid& grid, int row0, int row1,
       const std::int32_t begin = cell_start_[c], end = cell_start_[c + 1];
       for (std::int32_t u = begin; u < end; ++u) {
         const int i = entries_[u];
-        const Aabb& bi = boxes[i];
+        const Aabb bi = box(i);
         for (std::int32_t v = u + 1; v < end; ++v) {
           const int j = entries_[v];
           if (j < first_mobile) continue;  // members ascend: j > i, so both are fixed
-          const Aabb& bj = boxes[j];
+          const Aabb bj = box(j);
           if (!bi.overlaps(bj)) continue;
           // Report the pair only from the cell of the intersection's lower-left corner.
           if (grid.cellX(std::max(bi.x0, bj.x0)) != cx ||
@@ -96,7 +101,7 @@ void CellBroadphase::findPairs(const std::vector<Aabb>& boxes, const std::uint32
   all_.clear();
   for (int i = 0; i < n; ++i)
     if (boxes[i].overlaps(g)) all_.push_back(i);
-  finder_.findPairs(grid_, 0, grid_.ny, boxes, all_.data(), all_.size(), ids, first_mobile, pairs);
+  finder_.findPairs(grid_, 0, grid_.ny, boxes, 0.0, all_.data(), all_.size(), ids, first_mobile, pairs);
 }
 
 }  // namespace rods

@@ -33,14 +33,15 @@ struct CellGrid {
   static CellGrid covering(const Aabb& bounds, double h, double max_cells);
 };
 
-// Finds the overlapping pairs among `members` whose home cell lies in rows [row0, row1).
+// Finds the overlapping pairs among `members` whose home cell lies in rows [row0, row1), with
+// every box grown by `grow_by` on each side (the Verlet skin's half; 0: the boxes as they are).
 // Members must be ascending indices; indices below first_mobile are fixed and never paired
 // together. Appends (id_lo << 32 | id_hi) to `pairs`, sorted ascending within this call.
 class CellPairFinder {
  public:
   void findPairs(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
-                 const std::int32_t* members, std::size_t member_count, const std::uint32_t* ids,
-                 int first_mobile, std::vector<std::uint64_t>& pairs);
+                 double grow_by, const std::int32_t* members, std::size_t member_count,
+                 const std::uint32_t* ids, int first_mobile, std::vector<std::uint64_t>& pairs);
   std::size_t memoryBytes() const {
     return (cell_start_.capacity() + entries_.capacity() + range_.capacity() + fill_.capacity()) *
            sizeof(std::int32_t);

@@ -93,7 +93,6 @@ struct GraphStepper::Impl {
   bool find_pairs = true;              // this step's decision, taken once every predict is done
   std::uint64_t pair_findings = 0;
   std::vector<std::int32_t> next_band;  // predict's band for each particle (used when pairs are found)
-  std::vector<Aabb> grown;              // boxes grown by skin / 2, for the broadphase
   std::vector<double> ref_x, ref_y, ref_th;  // each particle's pose when its pairs were found
   std::vector<double> vertex_reach;     // per shape: the farthest vertex from the centre
   // The springs by owner particle (its mobile end), for the steps that find pairs: contacts may
@@ -249,7 +248,6 @@ void GraphStepper::Impl::rebuild(int threads) {
     bands[b].owned.push_back(i);
   }
   sizeSkinBuffers();
-  for (int i : walls) grown[i] = grow(geometry.boxes[i]);  // walls never move
   importSprings();
   laid_out_for = n;
   relayout_wanted = false;
@@ -293,7 +291,6 @@ void GraphStepper::Impl::sizeSkinBuffers() {
   const int n = p.size();
   next_band.resize(n, -1);
   for (int i = p.first_mobile; i < n; ++i) next_band[i] = band_of[i];
-  grown.resize(n);
   ref_x.resize(n, 0.0);
   ref_y.resize(n, 0.0);
   ref_th.resize(n, 0.0);
@@ -457,7 +454,6 @@ void GraphStepper::Impl::bin(int b) {
     const std::int32_t i = band.owned_next[s];
     slot_of[i] = static_cast<int>(s);
     band_of[i] = b;
-    grown[i] = grow(geometry.boxes[i]);
     ref_x[i] = p.x[0][i];
     ref_y[i] = p.y[0][i];
     ref_th[i] = p.th[0][i];
@@ -478,7 +474,7 @@ void GraphStepper::Impl::broadphase(int b) {
     band.members.insert(band.members.end(), own.begin(), own.end());
   }
   band.pairs.clear();
-  band.finder.findPairs(layout.grid, band.row0, band.row1, grown, band.members.data(),
+  band.finder.findPairs(layout.grid, band.row0, band.row1, geometry.boxes, 0.5 * skin, band.members.data(),
                         band.members.size(), w.particles.id.data(), w.particles.first_mobile,
                         band.pairs);
   dropSeparatedRodPairs(w, geometry, band.pairs, w.params.detectionRange() + std::sqrt(2.0) * skin);
@@ -770,7 +766,7 @@ std::vector<std::pair<std::string, std::size_t>> GraphStepper::memoryParts() con
   for (int k = 0; k < kGearOrder; ++k) particles += bytes(p.x[k]) + bytes(p.y[k]) + bytes(p.th[k]);
   const std::size_t geometry = bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy) +
                                bytes(m.geometry.boxes);
-  const std::size_t skin = bytes(m.next_band) + bytes(m.grown) + bytes(m.ref_x) + bytes(m.ref_y) + bytes(m.ref_th);
+  const std::size_t skin = bytes(m.next_band) + bytes(m.ref_x) + bytes(m.ref_y) + bytes(m.ref_th);
   std::size_t ownership = bytes(m.band_of) + bytes(m.slot_of);
   std::size_t springs = bytes(m.spring_begin) + bytes(m.spring_count) + bytes(m.owned_springs);
   std::size_t contacts = bytes(m.merged), pairs = 0, incidence = 0, finder = 0;
