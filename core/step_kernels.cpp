@@ -148,10 +148,6 @@ inline void setGeometry(Contact& c, int owner, const VertexEdgeHit& h) {
   c.delta = h.delta;
 }
 
-}  // namespace
-
-namespace {
-
 // narrowphaseInPlace's position in the old list, and what it set aside.
 struct InPlaceCursor {
   std::vector<Contact>& contacts;
