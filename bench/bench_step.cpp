@@ -23,9 +23,10 @@ const WorldState& bed(int n, double d, double bo, BedKind kind = BedKind::Deposi
   return it->second;
 }
 
-// Times stepper.step() and reports the counters; bytes: heap bytes of the stepper (0: unknown).
-template <class Stepper>
-void timeSteps(benchmark::State& state, const World& w, Stepper& stepper, double bytes) {
+// Times stepper.step() and reports the counters; bytes(): heap bytes of the stepper (0: unknown),
+// asked after the timed steps, when every buffer has grown to what stepping needs.
+template <class Stepper, class Bytes>
+void timeSteps(benchmark::State& state, const World& w, Stepper& stepper, Bytes&& bytes) {
   stepper.step();  // warm up the buffers
   std::uint64_t contacts = 0, candidates = 0, steps = 0;
   for (auto _ : state) {
@@ -40,7 +41,7 @@ void timeSteps(benchmark::State& state, const World& w, Stepper& stepper, double
       benchmark::Counter(double(steps) * mobile, benchmark::Counter::kIsRate);
   state.counters["contacts_per_particle"] = double(contacts) / double(steps) / mobile;
   state.counters["candidates_per_contact"] = double(candidates) / double(std::max<std::uint64_t>(contacts, 1));
-  state.counters["bytes_per_particle"] = bytes / mobile;
+  state.counters["bytes_per_particle"] = double(bytes()) / mobile;
 }
 
 void BM_GraphStep(benchmark::State& state) {
@@ -58,7 +59,7 @@ void BM_GraphStep(benchmark::State& state) {
   GraphStepper stepper(w, o, start.contacts);
   state.counters["bands"] = stepper.bandCount();
   const std::uint64_t findings_before = stepper.pairFindings();
-  timeSteps(state, w, stepper, double(stepper.memoryBytes()));
+  timeSteps(state, w, stepper, [&] { return stepper.memoryBytes(); });
   // Steps per pair finding (the Verlet skin's reuse); the warm-up step is not counted.
   state.counters["steps_per_pair_finding"] =
       double(state.iterations()) / double(std::max<std::uint64_t>(1, stepper.pairFindings() - findings_before - 1));
@@ -71,7 +72,7 @@ void BM_SerialStep(benchmark::State& state) {
   const WorldState& start = bed(n, d, bo, state.range(3) == 1 ? BedKind::Brick : BedKind::Deposited);
   World w = start.world;
   SerialStepper stepper(w, {}, start.contacts);
-  timeSteps(state, w, stepper, 0.0);
+  timeSteps(state, w, stepper, [] { return std::size_t{0}; });
 }
 
 // What the pruned graphs and compile-time laws save, on one bed (6000 rods, d = 5, settled with
@@ -89,7 +90,7 @@ void BM_GraphPruning(benchmark::State& state) {
   o.analysis = variant == 3;
   GraphStepper stepper(w, o, start.contacts);
   state.counters["nodes"] = double(stepper.nodeNames().size());
-  timeSteps(state, w, stepper, double(stepper.memoryBytes()));
+  timeSteps(state, w, stepper, [&] { return stepper.memoryBytes(); });
 }
 
 void graphArgs(benchmark::internal::Benchmark* b) {

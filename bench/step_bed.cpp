@@ -32,12 +32,17 @@ int main(int argc, char** argv) {
   options.threads = 1;
   rods::GraphStepper stepper(bed.world, options, bed.contacts);
   stepper.run(steps);
+  // The stepping footprint, read before contacts() builds the merged copy that output asks for.
+  const auto parts = stepper.memoryParts();
   std::printf("%ld steps, state hash %016llx, %llu candidate pairs, %llu pair findings\n", steps,
               static_cast<unsigned long long>(rods::stateHash(bed.world, stepper.contacts())),
               static_cast<unsigned long long>(stepper.lastStats().candidate_pairs),
               static_cast<unsigned long long>(stepper.pairFindings()));
   const double mobile = std::max(1, bed.world.particles.mobileCount());
-  std::printf("bytes per mobile rod: %.0f =", double(stepper.memoryBytes()) / mobile);
-  for (const auto& [part, b] : stepper.memoryParts()) std::printf(" %s %.0f", part.c_str(), double(b) / mobile);
-  std::printf("\n");
+  std::size_t total = 0;
+  for (const auto& part : parts) total += part.second;
+  std::printf("bytes per mobile rod while stepping: %.0f =", double(total) / mobile);
+  for (const auto& [part, b] : parts) std::printf(" %s %.0f", part.c_str(), double(b) / mobile);
+  std::printf("; contacts() then adds its merged copy: %.0f\n",
+              double(stepper.memoryBytes() - total) / mobile);
 }

@@ -74,6 +74,9 @@ struct GraphStepper::Impl {
   // while `merged_current`, which a step ends. A rebuild takes its springs from here.
   ContactList merged;
   bool merged_current = true;
+  // contacts() was asked for: keep the copy's memory for the next call. Otherwise the copy a
+  // layout read (the history, or the bands' contacts before a new layout) is freed by the step.
+  bool merged_asked = false;
   GraphOptions opt;
   SceneFeatures features;
   BandLayout layout;
@@ -97,10 +100,13 @@ struct GraphStepper::Impl {
   std::vector<double> vertex_reach;     // per shape: the farthest vertex from the centre
   // The springs by owner particle (its mobile end), for the steps that find pairs: contacts may
   // then move from one band's list to another's. Taken from the bands' contacts before their
-  // narrowphase, or after a layout from `merged` (then `springs_from_merged`).
+  // narrowphase, or after a layout from `merged` (then `springs_from_merged`). With one band
+  // the in-place narrowphase finds every spring by its merge (its list holds every contact), so
+  // only a layout fills them.
   std::vector<std::int32_t> spring_begin, spring_count;
   std::vector<SpringRecord> owned_springs;
   bool springs_from_merged = false;
+  bool springs_indexed = false;  // this step's springs() passes read owned_springs
   std::unique_ptr<tbb::global_control> allow_oversubscription;  // threads > cores (tests)
   tbb::task_arena arena;
   std::unique_ptr<tbb::flow::graph> graph;
@@ -273,8 +279,10 @@ bool GraphStepper::Impl::appendParticles() {
   }
   band_of.resize(n, -1);
   slot_of.resize(n, -1);
-  spring_begin.resize(n, 0);
-  spring_count.resize(n, 0);
+  if (springs_from_merged) {  // otherwise the next step that reads them indexes them anew
+    spring_begin.resize(n, 0);
+    spring_count.resize(n, 0);
+  }
   for (int i = n_old; i < n; ++i) {
     const int b = layout.bandOfY(grow(geometry.boxes[i]).y0);
     band_of[i] = b;
@@ -310,12 +318,18 @@ void GraphStepper::Impl::decidePairFinding() {
   if (find_pairs) ++pair_findings;
   pairs_current = true;
   // The bands still hold the last step's contacts, with the springs its force pass left.
-  if (find_pairs && features.friction && !springs_from_merged)
+  springs_indexed = find_pairs && features.friction && (springs_from_merged || bands.size() > 1);
+  if (springs_indexed && !springs_from_merged)
     bucketSprings([&](auto&& f) {
       for (const Band& band : bands)
         for (const Contact& c : band.contacts) f(c);
     });
   springs_from_merged = false;
+  if (!springs_indexed && bands.size() == 1) {  // only a new layout fills them again
+    std::vector<std::int32_t>().swap(spring_begin);
+    std::vector<std::int32_t>().swap(spring_count);
+    std::vector<SpringRecord>().swap(owned_springs);
+  }
 }
 
 void GraphStepper::Impl::importSprings() {
@@ -489,7 +503,8 @@ void GraphStepper::Impl::narrow(int b) {
                                             band.stats);
   // Ownership (the slots below) changes only when pairs are found; then the lists are built anew.
   band.same_contacts = same_keys && !find_pairs;
-  if (band.same_contacts) return;
+  // One band (one thread): the gather scatters in list order, which is key order; no lists.
+  if (band.same_contacts || layout.bandCount() == 1) return;
   // Incidence lists by counting sort; contacts are visited in key order, so every particle's
   // list is key-ordered.
   const std::size_t n_own = band.owned_next.size();
@@ -537,7 +552,7 @@ void GraphStepper::Impl::springs(int b) {
   Band& band = bands[b];
   // With the pairs kept, the narrowphase carried every spring: a pair, and its contacts, stay in
   // one band's list.
-  if (band.same_contacts || !find_pairs) return;
+  if (band.same_contacts || !springs_indexed) return;
   const int first_mobile = w.particles.first_mobile;
   for (Contact& c : band.contacts) {
     const std::int32_t owner = c.a >= first_mobile ? c.a : c.b;
@@ -565,6 +580,12 @@ void GraphStepper::Impl::cohesion(int b) {
 void GraphStepper::Impl::gather(int b) {
   Band& band = bands[b];
   ParticleStore& p = w.particles;
+  if (layout.bandCount() == 1) {
+    // The band's list is the whole list in key order: the serial stepper's scatter sums every
+    // particle's contacts in that order too, and needs no incidence lists.
+    gatherForces(p, band.contacts.data(), band.contacts.size());
+    return;
+  }
   const Band* above = b + 1 < layout.bandCount() ? &bands[b + 1] : nullptr;
   for (std::size_t s = 0; s < band.owned_next.size(); ++s) {
     const std::int32_t i = band.owned_next[s];
@@ -747,6 +768,7 @@ void GraphStepper::particlesChanged() {
 }
 
 const ContactList& GraphStepper::contacts() const {
+  impl_->merged_asked = true;
   impl_->mergeContacts();
   return impl_->merged;
 }
@@ -801,6 +823,7 @@ void GraphStepper::step() {
   World& w = m.w;
   if (m.laid_out_for != w.particles.size()) particlesChanged();
   m.merged_current = false;  // the bands now hold the contacts (also when the step throws)
+  if (!m.merged_asked) ContactList().swap(m.merged);
   m.arena.execute([&] {
 #ifdef RODS_TSAN
     __tsan_release(&m.start_token);

@@ -98,10 +98,47 @@ TEST_CASE("graph stepper equals the serial stepper bit for bit, for 1, 2, 3, 4 a
     o.cell_size = 2.5;
     CHECK(graphHash(pile, steps, o) == reference);
   }
+  SECTION("and on one band (one thread): the gather scatters, the narrowphase carries every spring") {
+    GraphOptions o;
+    o.threads = 1;
+    o.bands_per_thread = 1;
+    World probe = pile;
+    GraphStepper g(probe, o);
+    REQUIRE(g.bandCount() == 1);
+    CHECK(graphHash(pile, steps, o) == reference);
+  }
   SECTION("and for the frictionless, cohesionless pile with the Verlet integrator") {
     World w = kickedPile(600, 0, 0);
     w.integrator = IntegratorKind::Verlet;
     CHECK(graphHash(w, 1000, GraphOptions{3}) == serialHash(w, 1000));
+  }
+}
+
+TEST_CASE("a stepper built on a state and its contacts (a resume) carries their springs",
+          "[graph][determinism][resume]") {
+  // The springs come from the saved contacts: on one band the first step's narrowphase finds none
+  // in its empty list, so the layout's index of them must serve it.
+  World w = kickedPile(600, 1e3, 0.5);
+  SerialStepper first(w);
+  first.run(500);
+  const ContactList saved = first.contacts();
+  std::size_t loaded = 0;
+  for (const Contact& c : saved) loaded += c.xi_x != 0.0 || c.xi_y != 0.0;
+  REQUIRE(loaded > 100);  // the test needs springs to carry
+  World serial_world = w;
+  SerialStepper serial(serial_world, {}, saved);
+  serial.run(300);
+  const std::uint64_t reference = stateHash(serial_world, serial.contacts());
+  for (const int bands : {1, 4}) {
+    GraphOptions o;
+    o.threads = 1;
+    o.bands_per_thread = bands;
+    World g_world = w;
+    GraphStepper g(g_world, o, saved);
+    INFO("bands " << g.bandCount());
+    REQUIRE((g.bandCount() == 1) == (bands == 1));
+    g.run(300);
+    CHECK(stateHash(g_world, g.contacts()) == reference);
   }
 }
 
@@ -112,13 +149,14 @@ TEST_CASE("candidate pairs kept across steps (the Verlet skin) change nothing, w
   const int steps = 2000;
   const std::uint64_t reference = serialHash(pile, steps);
   for (const double skin : {0.0, 0.02, 0.1, 0.5, 3.0}) {
-    for (const int threads : {1, 2, 3}) {
+    for (const int threads : {1, 2, 3, 0}) {  // 0: one thread, one band
       GraphOptions o;
-      o.threads = threads;
-      o.bands_per_thread = 3;
+      o.threads = std::max(1, threads);
+      o.bands_per_thread = threads == 0 ? 1 : 3;
       o.skin = skin;
       World w = pile;
       GraphStepper g(w, o);
+      if (threads == 0) REQUIRE(g.bandCount() == 1);
       g.run(steps);
       INFO("skin " << skin << " w, threads " << threads << ", pair findings " << g.pairFindings());
       CHECK(stateHash(w, g.contacts()) == reference);
@@ -297,13 +335,13 @@ TEST_CASE("short cohesive frictional pile with analysis, for the ThreadSanitizer
 
 TEST_CASE("particles added during the run (the feed) keep graph and serial identical",
           "[graph][feed]") {
-  auto run = [](bool graph) {
+  auto run = [](bool graph, int threads) {
     World w;
     Feeder feeder = fedBox(w);
     feeder.feed(w, 0);
     std::unique_ptr<SerialStepper> s;
     std::unique_ptr<GraphStepper> g;
-    if (graph) g = std::make_unique<GraphStepper>(w, GraphOptions{2});
+    if (graph) g = std::make_unique<GraphStepper>(w, GraphOptions{threads});  // 1: one band
     else s = std::make_unique<SerialStepper>(w);
     for (int k = 0; k < 3000; ++k) {
       if (feeder.feed(w, w.time) > 0) {
@@ -316,7 +354,9 @@ TEST_CASE("particles added during the run (the feed) keep graph and serial ident
     REQUIRE(w.particles.mobileCount() == 40);
     return stateHash(w, g ? g->contacts() : s->contacts());
   };
-  CHECK(run(true) == run(false));
+  const std::uint64_t serial = run(false, 0);
+  CHECK(run(true, 2) == serial);
+  CHECK(run(true, 1) == serial);
 }
 
 TEST_CASE("memory by part: the parts sum to memoryBytes and hold what the state needs", "[graph]") {
