@@ -148,53 +148,20 @@ inline void setGeometry(Contact& c, int owner, const VertexEdgeHit& h) {
   c.delta = h.delta;
 }
 
-// narrowphaseInPlace's position in the old list, and what it set aside.
-struct InPlaceCursor {
-  std::vector<Contact>& contacts;
-  std::vector<SpringRecord>& tail;
-  std::size_t old_count;
-  std::size_t next = 0;
-  std::size_t tail_cursor = 0;
-  bool same = true;
-};
-
-// The entry for a key that the old list does not have at this index (rare: out of line, so that
-// the matching path stays inline in the narrowphase).
-[[gnu::noinline]] Contact& placeChangedKey(InPlaceCursor& s, std::uint64_t key) {
-  if (s.same) {
-    s.same = false;
-    for (std::size_t k = s.next; k < s.old_count; ++k)
-      s.tail.push_back({s.contacts[k].key, s.contacts[k].xi_x, s.contacts[k].xi_y});
-  }
-  if (s.next >= s.contacts.size()) s.contacts.emplace_back();
-  Contact& c = s.contacts[s.next++];
-  c.key = key;
-  while (s.tail_cursor < s.tail.size() && s.tail[s.tail_cursor].key < key) ++s.tail_cursor;
-  const bool kept = s.tail_cursor < s.tail.size() && s.tail[s.tail_cursor].key == key;
-  c.xi_x = kept ? s.tail[s.tail_cursor].xi_x : 0.0;
-  c.xi_y = kept ? s.tail[s.tail_cursor].xi_y : 0.0;
-  return c;
-}
-
 }  // namespace
 
 bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                         std::size_t begin, std::size_t end, double range, std::vector<Contact>& contacts,
-                        std::vector<SpringRecord>& tail, NarrowphaseStats& stats) {
-  tail.clear();
-  InPlaceCursor s{contacts, tail, contacts.size()};
+                        std::vector<SpringRecord>& queue, NarrowphaseStats& stats) {
+  ContactRewriter rewrite(contacts, queue);
   forEachContactOfPairs(w, g, pairs, begin, end, range, stats,
                         [&](std::uint64_t key, int a, int b, int owner, const VertexEdgeHit& h) {
-                          // The last step's key at this index: the entry keeps its spring.
-                          Contact& c = s.same && s.next < s.old_count && contacts[s.next].key == key
-                                           ? contacts[s.next++]
-                                           : placeChangedKey(s, key);
+                          Contact& c = rewrite.place(key);
                           c.a = a;
                           c.b = b;
                           setGeometry(c, owner, h);
                         });
-  contacts.resize(s.next);
-  return s.same && s.next == s.old_count;
+  return rewrite.finish();
 }
 
 void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,

@@ -9,6 +9,7 @@
 #include "broadphase.hpp"
 #include "contact.hpp"
 #include "contact_geometry.hpp"
+#include "contact_rewrite.hpp"
 #include "laws/contact_law.hpp"
 #include "world.hpp"
 
@@ -88,21 +89,13 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
                  std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
                  NarrowphaseStats& stats);
 
-// A tangential spring by its contact's key: what a contact carries from one step to the next.
-struct SpringRecord {
-  std::uint64_t key;
-  double xi_x, xi_y;
-};
-
-// narrowphase() into the last step's contact list, rewritten in place. While the keys come in as
-// the list had them, every entry keeps its spring (xi, as the last force pass left it). From the
-// first key that differs on, the rest of the old list is set aside in `tail` (scratch) and each
-// new contact takes the spring of the same key from it, or none: so every contact whose key was in
-// the old list keeps its spring. Returns true when every key matched and the count is unchanged:
-// then lists indexed by contact still hold.
+// narrowphase() into the last step's contact list, rewritten in place by a ContactRewriter: every
+// contact whose key was in the old list keeps its spring (xi, as the last force pass left it),
+// new keys start without one. `queue` is the rewriter's scratch. Returns true when every key
+// matched at its old index and the count is unchanged: then lists indexed by contact still hold.
 bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                         std::size_t begin, std::size_t end, double range, std::vector<Contact>& contacts,
-                        std::vector<SpringRecord>& tail, NarrowphaseStats& stats);
+                        std::vector<SpringRecord>& queue, NarrowphaseStats& stats);
 
 // Removes from `pairs` (id pairs, sorted; the order is kept) the rod-rod pairs whose cores are
 // farther apart than their sweep radii plus `margin` along the normal or the direction of one

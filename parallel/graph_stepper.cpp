@@ -54,7 +54,7 @@ struct Band {
   // of the band below ("low"); entries are contact index * 2 + (particle is b).
   std::vector<std::int32_t> own_start, own_ref, low_start, low_ref;
   std::vector<std::int32_t> endpoint_code;  // scratch of narrow(): list and slot per endpoint
-  std::vector<SpringRecord> tail;  // scratch of narrow(): the old contacts past the first new key
+  std::vector<SpringRecord> rewrite_queue;  // scratch of narrow(): old contacts written over before read
   // The narrowphase rewrites `contacts` in place and carries the springs of the keys it finds
   // again. While the pairs are kept and it finds exactly the last step's keys (most steps of a
   // slow deposition), the incidence lists still hold too: no rebuild, no lookup.
@@ -499,7 +499,7 @@ void GraphStepper::Impl::narrow(int b) {
   const int first_mobile = w.particles.first_mobile;
   band.stats = NarrowphaseStats{};
   const bool same_keys = narrowphaseInPlace(w, geometry, band.pairs.data(), 0, band.pairs.size(),
-                                            w.params.detectionRange(), band.contacts, band.tail,
+                                            w.params.detectionRange(), band.contacts, band.rewrite_queue,
                                             band.stats);
   // Ownership (the slots below) changes only when pairs are found; then the lists are built anew.
   band.same_contacts = same_keys && !find_pairs;
@@ -798,7 +798,7 @@ std::vector<std::pair<std::string, std::size_t>> GraphStepper::memoryParts() con
     contacts += bytes(b.contacts);
     incidence += bytes(b.own_start) + bytes(b.own_ref) + bytes(b.low_start) + bytes(b.low_ref) +
                  bytes(b.endpoint_code);
-    springs += bytes(b.tail);
+    springs += bytes(b.rewrite_queue);
     finder += b.finder.memoryBytes();
   }
   return {{"particles", particles}, {"geometry", geometry}, {"skin", skin},
