@@ -20,23 +20,15 @@ CellGrid CellGrid::covering(const Aabb& g, double h, double max_cells) {
   return CellGrid(g.x0, g.y0, h, nx, ny);
 }
 
-void CellPairFinder::findPairs(const CellGrid& grid, int row0, int row1,
-                               const std::vector<Aabb>& boxes, double grow_by,
-                               const std::int32_t* members, std::size_t member_count,
-                               const std::uint32_t* ids, int first_mobile,
-                               std::vector<std::uint64_t>& pairs) {
-  auto box = [&boxes, grow_by](int i) {
-    const Aabb& b = boxes[i];
-    return Aabb{b.x0 - grow_by, b.y0 - grow_by, b.x1 + grow_by, b.y1 + grow_by};
-  };
-  const std::size_t first_pair = pairs.size();
+bool CellPairFinder::bin(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
+                         double grow_by, const std::int32_t* members, std::size_t member_count) {
   const int nx = grid.nx;
   const int rows = row1 - row0;
-  if (rows <= 0) return;
+  if (rows <= 0) return false;
   range_.resize(4 * member_count);
   cell_start_.assign(static_cast<std::size_t>(nx) * rows + 1, 0);
   for (std::size_t m = 0; m < member_count; ++m) {
-    const Aabb b = box(members[m]);
+    const Aabb b = grown(boxes[members[m]], grow_by);
     std::int32_t* r = &range_[4 * m];
     // Cell indices are clamped into the grid (monotonically), so the home-cell rule stays exact.
     const int cy0 = grid.cellY(b.y0), cy1 = grid.cellY(b.y1);
@@ -59,29 +51,7 @@ void CellPairFinder::findPairs(const CellGrid& grid, int row0, int row1,
     for (int cy = r[1]; cy <= r[3]; ++cy)
       for (int cx = r[0]; cx <= r[2]; ++cx) entries_[fill_[cy * nx + cx]++] = members[m];
   }
-  for (int cy = 0; cy < rows; ++cy) {
-    for (int cx = 0; cx < nx; ++cx) {
-      const int c = cy * nx + cx;
-      const std::int32_t begin = cell_start_[c], end = cell_start_[c + 1];
-      for (std::int32_t u = begin; u < end; ++u) {
-        const int i = entries_[u];
-        const Aabb bi = box(i);
-        for (std::int32_t v = u + 1; v < end; ++v) {
-          const int j = entries_[v];
-          if (j < first_mobile) continue;  // members ascend: j > i, so both are fixed
-          const Aabb bj = box(j);
-          if (!bi.overlaps(bj)) continue;
-          // Report the pair only from the cell of the intersection's lower-left corner.
-          if (grid.cellX(std::max(bi.x0, bj.x0)) != cx ||
-              grid.cellY(std::max(bi.y0, bj.y0)) != cy + row0)
-            continue;
-          const std::uint32_t a = ids[i], b = ids[j];
-          pairs.push_back(a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a));
-        }
-      }
-    }
-  }
-  std::sort(pairs.begin() + static_cast<std::ptrdiff_t>(first_pair), pairs.end());
+  return true;
 }
 
 void CellBroadphase::findPairs(const std::vector<Aabb>& boxes, const std::uint32_t* ids,

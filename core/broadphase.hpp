@@ -4,6 +4,7 @@
 // reported only by the cell holding the lower-left corner of the two boxes' intersection, so
 // each overlapping pair appears exactly once without a hash set, and a band of cell rows can be
 // processed on its own (the parallel stepper's tiles).
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -41,18 +42,67 @@ class CellPairFinder {
  public:
   void findPairs(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
                  double grow_by, const std::int32_t* members, std::size_t member_count,
-                 const std::uint32_t* ids, int first_mobile, std::vector<std::uint64_t>& pairs);
+                 const std::uint32_t* ids, int first_mobile, std::vector<std::uint64_t>& pairs) {
+    findPairsIf(grid, row0, row1, boxes, grow_by, members, member_count, ids, first_mobile, pairs,
+                [](std::uint64_t) { return true; });
+  }
+  // The same, appending only the pairs for which keep(pair) is true (a cheaper test than the
+  // narrowphase's, before the pair is stored and sorted).
+  template <class Keep>
+  void findPairsIf(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
+                   double grow_by, const std::int32_t* members, std::size_t member_count,
+                   const std::uint32_t* ids, int first_mobile, std::vector<std::uint64_t>& pairs,
+                   Keep&& keep);
   std::size_t memoryBytes() const {
     return (cell_start_.capacity() + entries_.capacity() + range_.capacity() + fill_.capacity()) *
            sizeof(std::int32_t);
   }
 
  private:
+  static Aabb grown(const Aabb& b, double by) { return Aabb{b.x0 - by, b.y0 - by, b.x1 + by, b.y1 + by}; }
+  // Bins the members into the cells of rows [row0, row1); false when there are no rows.
+  bool bin(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes, double grow_by,
+           const std::int32_t* members, std::size_t member_count);
+
   std::vector<std::int32_t> cell_start_;  // CSR offsets over the band's cells
   std::vector<std::int32_t> entries_;     // member indices grouped by cell
   std::vector<std::int32_t> range_;       // per member: cx0, cy0, cx1, cy1 (cx0 > cx1: outside)
   std::vector<std::int32_t> fill_;
 };
+
+template <class Keep>
+void CellPairFinder::findPairsIf(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
+                                 double grow_by, const std::int32_t* members, std::size_t member_count,
+                                 const std::uint32_t* ids, int first_mobile,
+                                 std::vector<std::uint64_t>& pairs, Keep&& keep) {
+  const std::size_t first_pair = pairs.size();
+  if (!bin(grid, row0, row1, boxes, grow_by, members, member_count)) return;
+  const int nx = grid.nx;
+  const int rows = row1 - row0;
+  for (int cy = 0; cy < rows; ++cy) {
+    for (int cx = 0; cx < nx; ++cx) {
+      const int c = cy * nx + cx;
+      const std::int32_t begin = cell_start_[c], end = cell_start_[c + 1];
+      for (std::int32_t u = begin; u < end; ++u) {
+        const int i = entries_[u];
+        const Aabb bi = grown(boxes[i], grow_by);
+        for (std::int32_t v = u + 1; v < end; ++v) {
+          const int j = entries_[v];
+          if (j < first_mobile) continue;  // members ascend: j > i, so both are fixed
+          const Aabb bj = grown(boxes[j], grow_by);
+          if (!bi.overlaps(bj)) continue;
+          // Report the pair only from the cell of the intersection's lower-left corner.
+          if (grid.cellX(std::max(bi.x0, bj.x0)) != cx || grid.cellY(std::max(bi.y0, bj.y0)) != cy + row0)
+            continue;
+          const std::uint32_t a = ids[i], b = ids[j];
+          const std::uint64_t pair = a < b ? (std::uint64_t(a) << 32 | b) : (std::uint64_t(b) << 32 | a);
+          if (keep(pair)) pairs.push_back(pair);
+        }
+      }
+    }
+  }
+  std::sort(pairs.begin() + static_cast<std::ptrdiff_t>(first_pair), pairs.end());
+}
 
 // The serial broadphase: one grid over the mobile particles' boxes, all rows, all particles.
 class CellBroadphase {

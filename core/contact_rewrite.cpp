@@ -37,7 +37,12 @@ Contact& ContactRewriter::placeChanged(std::uint64_t key) {
     queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(queue_head_));
     queue_head_ = 0;
   }
-  if (write_ >= contacts_.size()) contacts_.emplace_back();
+  if (write_ >= contacts_.size()) {
+    // Grow by an eighth, not the library's doubling: the list is the stepper's largest buffer,
+    // and it grows only while the deposit does (a few dozen times in a run).
+    if (contacts_.size() == contacts_.capacity()) contacts_.reserve(contacts_.size() + contacts_.size() / 8 + 64);
+    contacts_.emplace_back();
+  }
   Contact& c = contacts_[write_++];
   c.key = key;
   c.xi_x = xi_x;

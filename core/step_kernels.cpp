@@ -179,24 +179,9 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
 
 void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<std::uint64_t>& pairs,
                            double margin) {
-  const ParticleStore& p = w.particles;
-  // A hair more, so that rounding in the cross products can never drop a pair that touches.
-  const double safety = 1e-9;
   std::size_t kept = 0;
-  for (const std::uint64_t pair : pairs) {
-    const int a = static_cast<int>(pair >> 32), b = static_cast<int>(static_cast<std::uint32_t>(pair));
-    const WorldGeometry::ShapeInfo& sa = g.shape_info[p.shape[a]];
-    const WorldGeometry::ShapeInfo& sb = g.shape_info[p.shape[b]];
-    bool separated = false;
-    if (sa.edge_length > 0.0 && sb.edge_length > 0.0) {
-      const int oa = g.offset[a], ob = g.offset[b];
-      const Vec2 a0(g.vx[oa], g.vy[oa]), ea(g.vx[oa + 1] - g.vx[oa], g.vy[oa + 1] - g.vy[oa]);
-      const Vec2 b0(g.vx[ob], g.vy[ob]), eb(g.vx[ob + 1] - g.vx[ob], g.vy[ob + 1] - g.vy[ob]);
-      const double reach = sa.radius + sb.radius + margin;
-      separated = coresSeparated(a0, ea, sa.edge_length, b0, eb, sb.edge_length, reach + safety * (1.0 + reach));
-    }
-    if (!separated) pairs[kept++] = pair;
-  }
+  for (const std::uint64_t pair : pairs)
+    if (!rodPairSeparated(w, g, pair, margin)) pairs[kept++] = pair;
   pairs.resize(kept);
 }
 

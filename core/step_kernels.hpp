@@ -106,6 +106,23 @@ bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint6
 void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<std::uint64_t>& pairs,
                            double margin);
 
+// dropSeparatedRodPairs' test for one pair (id_a << 32 | id_b; ids are indices): true when both
+// are rods whose cores are separated by more than their radii plus margin.
+inline bool rodPairSeparated(const World& w, const WorldGeometry& g, std::uint64_t pair, double margin) {
+  const ParticleStore& p = w.particles;
+  const int a = static_cast<int>(pair >> 32), b = static_cast<int>(static_cast<std::uint32_t>(pair));
+  const WorldGeometry::ShapeInfo& sa = g.shape_info[p.shape[a]];
+  const WorldGeometry::ShapeInfo& sb = g.shape_info[p.shape[b]];
+  if (!(sa.edge_length > 0.0 && sb.edge_length > 0.0)) return false;
+  // A hair more, so that rounding in the cross products can never drop a pair that touches.
+  const double safety = 1e-9;
+  const int oa = g.offset[a], ob = g.offset[b];
+  const Vec2 a0(g.vx[oa], g.vy[oa]), ea(g.vx[oa + 1] - g.vx[oa], g.vy[oa + 1] - g.vy[oa]);
+  const Vec2 b0(g.vx[ob], g.vy[ob]), eb(g.vx[ob + 1] - g.vx[ob], g.vy[ob + 1] - g.vy[ob]);
+  const double reach = sa.radius + sb.radius + margin;
+  return coresSeparated(a0, ea, sa.edge_length, b0, eb, sb.edge_length, reach + safety * (1.0 + reach));
+}
+
 // Copies tangential springs from the previous step's contacts (sorted by key) into the new ones
 // (sorted by key) by a merge over both lists: no searches. Keys that vanished are dropped.
 void carrySprings(const std::vector<Contact>& previous, Contact* next, std::size_t count);

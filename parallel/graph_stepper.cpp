@@ -488,10 +488,12 @@ void GraphStepper::Impl::broadphase(int b) {
     band.members.insert(band.members.end(), own.begin(), own.end());
   }
   band.pairs.clear();
-  band.finder.findPairs(layout.grid, band.row0, band.row1, geometry.boxes, 0.5 * skin, band.members.data(),
-                        band.members.size(), w.particles.id.data(), w.particles.first_mobile,
-                        band.pairs);
-  dropSeparatedRodPairs(w, geometry, band.pairs, w.params.detectionRange() + std::sqrt(2.0) * skin);
+  // Rod pairs too far apart to touch before the next finding are left out as they are found
+  // (dropSeparatedRodPairs' test), so the list holds only what the narrowphase will test.
+  const double margin = w.params.detectionRange() + std::sqrt(2.0) * skin;
+  band.finder.findPairsIf(layout.grid, band.row0, band.row1, geometry.boxes, 0.5 * skin, band.members.data(),
+                          band.members.size(), w.particles.id.data(), w.particles.first_mobile, band.pairs,
+                          [&](std::uint64_t pair) { return !rodPairSeparated(w, geometry, pair, margin); });
 }
 
 void GraphStepper::Impl::narrow(int b) {
