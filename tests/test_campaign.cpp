@@ -224,7 +224,9 @@ TEST_CASE("the plan follows what each run folder holds", "[campaign]") {
 #ifdef RODS_SOURCE_DIR
 TEST_CASE("the shipped campaign files parse", "[campaign]") {
   const std::string src = RODS_SOURCE_DIR;
-  CHECK(loadCampaign(src + "/examples/campaign_paper.toml").aspect_ratios.size() == 4);
+  CHECK(loadCampaign(src + "/examples/campaign_paper.toml").aspect_ratios.size() == 2);
+  CHECK(loadCampaign(src + "/examples/campaign_paper_fine.toml").aspect_ratios.size() == 2);
+  CHECK(loadCampaign(src + "/examples/campaign_paper_d10_seed3.toml").seeds.size() == 1);
   CHECK(loadCampaign(src + "/examples/campaign_reduced.toml").seeds.size() == 2);
   const CampaignSpec tiny = loadCampaign(src + "/tests/data/campaign_tiny.toml");
   CHECK(tiny.aspect_ratios.size() * tiny.bond_numbers.size() * tiny.seeds.size() == 2);
