@@ -54,8 +54,7 @@ class CellPairFinder {
                    const std::uint32_t* ids, int first_mobile, std::vector<std::uint64_t>& pairs,
                    Keep&& keep);
   std::size_t memoryBytes() const {
-    return (cell_start_.capacity() + entries_.capacity() + range_.capacity() + fill_.capacity()) *
-           sizeof(std::int32_t);
+    return (cell_start_.capacity() + entries_.capacity()) * sizeof(std::int32_t);
   }
 
  private:
@@ -66,8 +65,6 @@ class CellPairFinder {
 
   std::vector<std::int32_t> cell_start_;  // CSR offsets over the band's cells
   std::vector<std::int32_t> entries_;     // member indices grouped by cell
-  std::vector<std::int32_t> range_;       // per member: cx0, cy0, cx1, cy1 (cx0 > cx1: outside)
-  std::vector<std::int32_t> fill_;
 };
 
 template <class Keep>
