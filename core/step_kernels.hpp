@@ -102,7 +102,8 @@ bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint6
 // core (coresSeparated). With margin = detection range + sqrt(2) skin, such a pair cannot touch
 // before some vertex has moved skin / 2 along x or y (when the Verlet skin finds pairs again): a
 // move of m per axis shifts a point by at most sqrt(2) m across any line. Tilted rods have boxes that overlap many neighbours they do
-// not touch; this keeps them out of the kept pairs that the narrowphase tests every step.
+// not touch; this keeps them out of the kept pairs that the narrowphase tests every step. (The
+// graph stepper applies the same test, rodPairSeparated, as the pairs are found.)
 void dropSeparatedRodPairs(const World& w, const WorldGeometry& g, std::vector<std::uint64_t>& pairs,
                            double margin);
 

@@ -107,6 +107,9 @@ struct GraphStepper::Impl {
   std::vector<SpringRecord> owned_springs;
   bool springs_from_merged = false;
   bool springs_indexed = false;  // this step's springs() passes read owned_springs
+  // One band (one thread): its list is the whole contact list in key order, so the gather is the
+  // serial scatter and the narrowphase's merge carries every spring.
+  bool oneBand() const { return bands.size() == 1; }
   std::unique_ptr<tbb::global_control> allow_oversubscription;  // threads > cores (tests)
   tbb::task_arena arena;
   std::unique_ptr<tbb::flow::graph> graph;
@@ -318,14 +321,14 @@ void GraphStepper::Impl::decidePairFinding() {
   if (find_pairs) ++pair_findings;
   pairs_current = true;
   // The bands still hold the last step's contacts, with the springs its force pass left.
-  springs_indexed = find_pairs && features.friction && (springs_from_merged || bands.size() > 1);
+  springs_indexed = find_pairs && features.friction && (springs_from_merged || !oneBand());
   if (springs_indexed && !springs_from_merged)
     bucketSprings([&](auto&& f) {
       for (const Band& band : bands)
         for (const Contact& c : band.contacts) f(c);
     });
   springs_from_merged = false;
-  if (!springs_indexed && bands.size() == 1) {  // only a new layout fills them again
+  if (!springs_indexed && oneBand()) {  // only a new layout fills them again
     std::vector<std::int32_t>().swap(spring_begin);
     std::vector<std::int32_t>().swap(spring_count);
     std::vector<SpringRecord>().swap(owned_springs);
@@ -506,7 +509,7 @@ void GraphStepper::Impl::narrow(int b) {
   // Ownership (the slots below) changes only when pairs are found; then the lists are built anew.
   band.same_contacts = same_keys && !find_pairs;
   // One band (one thread): the gather scatters in list order, which is key order; no lists.
-  if (band.same_contacts || layout.bandCount() == 1) return;
+  if (band.same_contacts || oneBand()) return;
   // Incidence lists by counting sort; contacts are visited in key order, so every particle's
   // list is key-ordered.
   const std::size_t n_own = band.owned_next.size();
@@ -582,7 +585,7 @@ void GraphStepper::Impl::cohesion(int b) {
 void GraphStepper::Impl::gather(int b) {
   Band& band = bands[b];
   ParticleStore& p = w.particles;
-  if (layout.bandCount() == 1) {
+  if (oneBand()) {
     // The band's list is the whole list in key order: the serial stepper's scatter sums every
     // particle's contacts in that order too, and needs no incidence lists.
     gatherForces(p, band.contacts.data(), band.contacts.size());
