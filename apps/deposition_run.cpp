@@ -113,6 +113,7 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   GraphOptions go;
   go.threads = opt.threads >= 0 ? opt.threads : s.spec.threads;
   go.analysis = s.spec.output.in_situ;  // the analysis node exists only when asked for
+  go.forces_on_request = true;          // the loop announces the steps whose contacts it stores
   GraphLoopStepper stepper(s.world, go, std::move(s.contacts));
   DepositionLoop::Settings settings = s.spec.loopSettings();
   if (opt.quiet) settings.progress_every_seconds = 0;

@@ -13,6 +13,8 @@ class GraphLoopStepper final : public LoopStepper {
       : stepper_(w, options, std::move(history)), in_situ_(options.analysis) {}
   void step() override { stepper_.step(); }
   void particlesChanged() override { stepper_.particlesChanged(); }
+  void recordForcesOfNextStep() override { stepper_.recordForcesOfNextStep(); }
+  bool contactForcesKept() const override { return stepper_.forcesKept(); }
   const ContactList& contacts() const override { return stepper_.contacts(); }
   const StepStats& lastStats() const override { return stepper_.lastStats(); }
   // The in-situ columns when the stepper was made with GraphOptions::analysis (output.in_situ).

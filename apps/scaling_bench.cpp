@@ -68,6 +68,7 @@ ScalingPoint timeSteps(const WorldState& bed, int threads, double seconds, int r
   World w = bed.world;
   GraphOptions go;
   go.threads = threads;
+  go.forces_on_request = true;  // as a deposition steps: forces kept only for its output steps
   GraphStepper stepper(w, go, bed.contacts);
   stepper.run(20);
   ScalingPoint p;

@@ -52,6 +52,7 @@ void BM_GraphStep(benchmark::State& state) {
   World w = start.world;
   GraphOptions o;
   o.threads = static_cast<int>(state.range(3));
+  o.forces_on_request = true;  // as a deposition steps: forces kept only for its output steps
   // Layout experiments; results do not depend on either.
   if (const char* c = std::getenv("RODS_BENCH_CELL")) o.cell_size = std::atof(c);
   if (const char* b = std::getenv("RODS_BENCH_BANDS_PER_THREAD")) o.bands_per_thread = std::atoi(b);

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   }
   rods::GraphOptions options;
   options.threads = 1;
+  options.forces_on_request = true;  // as a deposition steps: forces kept only for its output steps
   rods::GraphStepper stepper(bed.world, options, bed.contacts);
   stepper.run(steps);
   // The stepping footprint, read before contacts() builds the merged copy that output asks for.

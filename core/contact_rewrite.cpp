@@ -2,12 +2,13 @@
 
 namespace rods {
 
-Contact& ContactRewriter::placeChanged(std::uint64_t key) {
+template <class Record>
+Record& ContactRewriter<Record>::placeChanged(std::uint64_t key) {
   changed_ = true;
   // The old entry at read_: in the queue if its slot was written over, else still in place.
   auto old = [&]() -> SpringRecord {
     if (read_ < write_) return queue_[queue_head_];
-    const Contact& c = contacts_[read_];
+    const Record& c = contacts_[read_];
     return {c.key, c.xi_x, c.xi_y};
   };
   auto consume = [&] {
@@ -26,7 +27,7 @@ Contact& ContactRewriter::placeChanged(std::uint64_t key) {
   }
   // Writing at write_ overwrites an old entry not yet read: save it first (in key order).
   if (write_ < old_count_ && write_ >= read_) {
-    const Contact& c = contacts_[write_];
+    const Record& c = contacts_[write_];
     queue_.push_back({c.key, c.xi_x, c.xi_y});
   }
   // Drop the read front now and then, so the queue holds about what is pending, not all it saw.
@@ -43,11 +44,14 @@ Contact& ContactRewriter::placeChanged(std::uint64_t key) {
     if (contacts_.size() == contacts_.capacity()) contacts_.reserve(contacts_.size() + contacts_.size() / 8 + 64);
     contacts_.emplace_back();
   }
-  Contact& c = contacts_[write_++];
+  Record& c = contacts_[write_++];
   c.key = key;
   c.xi_x = xi_x;
   c.xi_y = xi_y;
   return c;
 }
+
+template class ContactRewriter<Contact>;
+template class ContactRewriter<ContactState>;
 
 }  // namespace rods

@@ -19,17 +19,19 @@ struct SpringRecord {
   double xi_x, xi_y;
 };
 
+// Record: Contact (the serial stepper's and the tests') or ContactState (the graph stepper's lists).
+template <class Record>
 class ContactRewriter {
  public:
   // `contacts`: last step's list (sorted by key); `queue`: scratch, cleared here.
-  ContactRewriter(std::vector<Contact>& contacts, std::vector<SpringRecord>& queue)
+  ContactRewriter(std::vector<Record>& contacts, std::vector<SpringRecord>& queue)
       : contacts_(contacts), queue_(queue), old_count_(contacts.size()) {
     queue_.clear();
   }
 
   // The entry for the next key: its key and spring set (the old spring of that key, or zero);
   // the caller fills in the rest.
-  Contact& place(std::uint64_t key) {
+  Record& place(std::uint64_t key) {
     if (read_ == write_ && write_ < old_count_ && contacts_[write_].key == key) {
       ++read_;
       return contacts_[write_++];
@@ -46,9 +48,9 @@ class ContactRewriter {
 
  private:
   // Out of line, so that place()'s common path stays small enough to inline.
-  [[gnu::noinline]] Contact& placeChanged(std::uint64_t key);
+  [[gnu::noinline]] Record& placeChanged(std::uint64_t key);
 
-  std::vector<Contact>& contacts_;
+  std::vector<Record>& contacts_;
   std::vector<SpringRecord>& queue_;  // old entries [read_, min(write_, old_count_)), overwritten
   std::size_t queue_head_ = 0;
   const std::size_t old_count_;
@@ -56,5 +58,8 @@ class ContactRewriter {
   std::size_t write_ = 0;  // next entry to write
   bool changed_ = false;
 };
+
+extern template class ContactRewriter<Contact>;
+extern template class ContactRewriter<ContactState>;
 
 }  // namespace rods

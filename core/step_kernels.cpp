@@ -139,7 +139,7 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
 
 // The geometry of a feature contact; hit.normal points from the vertex to its edge, the contact
 // stores the normal from b to a.
-inline void setGeometry(Contact& c, int owner, const VertexEdgeHit& h) {
+inline void setGeometry(ContactState& c, int owner, const VertexEdgeHit& h) {
   const double s = owner == 0 ? -1.0 : 1.0;
   c.nx = s * h.normal.x();
   c.ny = s * h.normal.y();
@@ -150,19 +150,24 @@ inline void setGeometry(Contact& c, int owner, const VertexEdgeHit& h) {
 
 }  // namespace
 
+template <class Record>
 bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
-                        std::size_t begin, std::size_t end, double range, std::vector<Contact>& contacts,
+                        std::size_t begin, std::size_t end, double range, std::vector<Record>& contacts,
                         std::vector<SpringRecord>& queue, NarrowphaseStats& stats) {
-  ContactRewriter rewrite(contacts, queue);
+  ContactRewriter<Record> rewrite(contacts, queue);
   forEachContactOfPairs(w, g, pairs, begin, end, range, stats,
                         [&](std::uint64_t key, int a, int b, int owner, const VertexEdgeHit& h) {
-                          Contact& c = rewrite.place(key);
+                          Record& c = rewrite.place(key);
                           c.a = a;
                           c.b = b;
                           setGeometry(c, owner, h);
                         });
   return rewrite.finish();
 }
+template bool narrowphaseInPlace(const World&, const WorldGeometry&, const std::uint64_t*, std::size_t, std::size_t,
+                                 double, std::vector<Contact>&, std::vector<SpringRecord>&, NarrowphaseStats&);
+template bool narrowphaseInPlace(const World&, const WorldGeometry&, const std::uint64_t*, std::size_t, std::size_t,
+                                 double, std::vector<ContactState>&, std::vector<SpringRecord>&, NarrowphaseStats&);
 
 void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                  std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,

@@ -93,8 +93,10 @@ void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pa
 // contact whose key was in the old list keeps its spring (xi, as the last force pass left it),
 // new keys start without one. `queue` is the rewriter's scratch. Returns true when every key
 // matched at its old index and the count is unchanged: then lists indexed by contact still hold.
+// Record: Contact or ContactState.
+template <class Record>
 bool narrowphaseInPlace(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
-                        std::size_t begin, std::size_t end, double range, std::vector<Contact>& contacts,
+                        std::size_t begin, std::size_t end, double range, std::vector<Record>& contacts,
                         std::vector<SpringRecord>& queue, NarrowphaseStats& stats);
 
 // Removes from `pairs` (id pairs, sorted; the order is kept) the rod-rod pairs whose cores are
@@ -133,37 +135,81 @@ inline laws::BodyMotion bodyMotion(const ParticleStore& p, int i, double inv_dt)
   return laws::BodyMotion{Vec2(p.x[0][i], p.y[0][i]), Vec2(p.x[1][i], p.y[1][i]) * inv_dt, p.th[1][i] * inv_dt};
 }
 
-// Evaluates the contact law on contacts [begin, end).
-template <class Law>
-void evaluateForces(const World& w, const Law& law, Contact* contacts, std::size_t begin,
+// Evaluates the contact law on contacts [begin, end), contact k's force into forces[k] (a Contact
+// list passes itself as both).
+template <class Law, class Record, class ForceRecord>
+void evaluateForces(const World& w, const Law& law, Record* contacts, ForceRecord* forces, std::size_t begin,
                     std::size_t end) {
   const ParticleStore& p = w.particles;
   const double dt = w.params.dt;
   const double inv_dt = 1.0 / dt;
   for (std::size_t k = begin; k < end; ++k) {
-    Contact& c = contacts[k];
+    ContactState& c = contacts[k];
     const int a = c.a, b = c.b;
     const laws::BodyMotion ma = bodyMotion(p, a, inv_dt), mb = bodyMotion(p, b, inv_dt);
     const double m_eff = 1.0 / (p.inv_mass[a] + p.inv_mass[b]);
-    law.apply(c, ma, mb, m_eff, dt);
+    law.apply(c, forces[k], ma, mb, m_eff, dt);
   }
 }
+template <class Law>
+void evaluateForces(const World& w, const Law& law, Contact* contacts, std::size_t begin, std::size_t end) {
+  evaluateForces(w, law, contacts, contacts, begin, end);
+}
 
-// Adds the cohesive attraction to contacts [begin, end) (scenes with Bo > 0 only).
-inline void applyCohesion(const World& w, Contact* contacts, std::size_t begin, std::size_t end) {
+// Adds the cohesive attraction to the forces of contacts [begin, end) (scenes with Bo > 0 only).
+template <class Record, class ForceRecord>
+void applyCohesion(const World& w, const Record* contacts, ForceRecord* forces, std::size_t begin, std::size_t end) {
   const ParticleStore& p = w.particles;
   const double dt = w.params.dt;
   const double inv_dt = 1.0 / dt;
   const laws::ConstantCohesion law{w.params.cohesion_force, w.params.cohesion_range, dt};
   for (std::size_t k = begin; k < end; ++k) {
-    Contact& c = contacts[k];
+    const ContactState& c = contacts[k];
     const int a = c.a, b = c.b;
     const laws::BodyMotion ma = bodyMotion(p, a, inv_dt), mb = bodyMotion(p, b, inv_dt);
-    laws::addCohesion(c, law, ma, mb);
+    laws::addCohesion(c, forces[k], law, ma, mb);
   }
+}
+inline void applyCohesion(const World& w, Contact* contacts, std::size_t begin, std::size_t end) {
+  applyCohesion(w, contacts, contacts, begin, end);
 }
 
 // Sums contact forces into the particles' accumulators in contact-key order (deterministic).
 void gatherForces(ParticleStore& p, const Contact* contacts, std::size_t count);
+
+// One pass for a whole key-ordered contact list (the one-band graph step): each contact's law,
+// then its cohesion (kCohesion), then its sum into the particles, with the operations of
+// evaluateForces, applyCohesion and gatherForces in their order, so the particles' forces are
+// bit for bit theirs. No force is stored unless `kept` (output) is given: contact k's goes to
+// kept[k].
+template <bool kCohesion, class Law>
+void forceAndGather(World& w, const Law& law, ContactState* contacts, std::size_t count, ContactForce* kept) {
+  ParticleStore& p = w.particles;
+  const double dt = w.params.dt;
+  const double inv_dt = 1.0 / dt;
+  const laws::ConstantCohesion cohesion{w.params.cohesion_force, w.params.cohesion_range, dt};
+  std::fill(p.fx.begin(), p.fx.end(), 0.0);
+  std::fill(p.fy.begin(), p.fy.end(), 0.0);
+  std::fill(p.tau.begin(), p.tau.end(), 0.0);
+  std::fill(p.contact_count.begin(), p.contact_count.end(), 0);
+  for (std::size_t k = 0; k < count; ++k) {
+    ContactState& c = contacts[k];
+    const int a = c.a, b = c.b;
+    const laws::BodyMotion ma = bodyMotion(p, a, inv_dt), mb = bodyMotion(p, b, inv_dt);
+    const double m_eff = 1.0 / (p.inv_mass[a] + p.inv_mass[b]);
+    ContactForce f;
+    law.apply(c, f, ma, mb, m_eff, dt);
+    if constexpr (kCohesion) laws::addCohesion(c, f, cohesion, ma, mb);
+    if (kept) kept[k] = f;
+    if (p.contact_count[a] < 65535) ++p.contact_count[a];
+    if (p.contact_count[b] < 65535) ++p.contact_count[b];
+    p.fx[a] += f.fx;
+    p.fy[a] += f.fy;
+    p.tau[a] += f.tau_a;
+    p.fx[b] -= f.fx;
+    p.fy[b] -= f.fy;
+    p.tau[b] += f.tau_b;
+  }
+}
 
 }  // namespace rods

@@ -273,7 +273,8 @@ ContactList readContacts(Reader& in, std::size_t m) {
   ContactList contacts(m);
   for (std::size_t k = 0; k < m; ++k) {
     const double* v = values.data() + kValuesPerContact * k;
-    contacts[k] = Contact{key[k], a[k], b[k], v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]};
+    contacts[k] = Contact(ContactState{key[k], a[k], b[k], v[0], v[1], v[2], v[3], v[4], v[5], v[6]},
+                          ContactForce{v[7], v[8], v[9], v[10]});
   }
   return contacts;
 }

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -48,7 +49,10 @@ struct Band {
   std::vector<std::int32_t> members;     // walls + owned_next of this band and the one below
   CellPairFinder finder;
   std::vector<std::uint64_t> pairs;
-  std::vector<Contact> contacts;  // key-sorted: pairs are sorted, features come in key order
+  std::vector<ContactState> contacts;  // key-sorted: pairs are sorted, features come in key order
+  // The force pass's force of each contact: every step with several bands (the gather reads it),
+  // with one band only on the steps that keep them for output (forces_kept).
+  std::vector<ContactForce> forces;
   NarrowphaseStats stats;
   // Incidence of the band's contacts, in key order: per owned particle ("own") and per particle
   // of the band below ("low"); entries are contact index * 2 + (particle is b).
@@ -77,6 +81,10 @@ struct GraphStepper::Impl {
   // contacts() was asked for: keep the copy's memory for the next call. Otherwise the copy a
   // layout read (the history, or the bands' contacts before a new layout) is freed by the step.
   bool merged_asked = false;
+  // This step's contact forces are kept for contacts(): always, unless opt.forces_on_request
+  // and one band, where only the steps after recordForcesOfNextStep() keep them.
+  bool forces_kept = true;
+  bool keep_next = false;
   GraphOptions opt;
   SceneFeatures features;
   BandLayout layout;
@@ -153,7 +161,7 @@ struct GraphStepper::Impl {
   void broadphase(int b);
   void narrow(int b);
   void springs(int b);
-  template <class Tangential>
+  template <class Tangential, bool kCohesion>
   void force(int b, const laws::ContactLaw<Tangential>& law);
   void cohesion(int b);
   void gather(int b);
@@ -325,7 +333,7 @@ void GraphStepper::Impl::decidePairFinding() {
   if (springs_indexed && !springs_from_merged)
     bucketSprings([&](auto&& f) {
       for (const Band& band : bands)
-        for (const Contact& c : band.contacts) f(c);
+        for (const ContactState& c : band.contacts) f(c);
     });
   springs_from_merged = false;
   if (!springs_indexed && oneBand()) {  // only a new layout fills them again
@@ -337,7 +345,7 @@ void GraphStepper::Impl::decidePairFinding() {
 
 void GraphStepper::Impl::importSprings() {
   bucketSprings([&](auto&& f) {
-    for (const Contact& c : merged) f(c);
+    for (const ContactState& c : merged) f(c);
   });
   springs_from_merged = true;
 }
@@ -351,8 +359,8 @@ void GraphStepper::Impl::bucketSprings(ForEachContact&& each) {
   spring_count.assign(n, 0);
   owned_springs.clear();
   if (!features.friction) return;
-  auto owner = [&](const Contact& c) { return c.a >= p.first_mobile ? c.a : c.b; };
-  each([&](const Contact& c) { ++spring_count[owner(c)]; });
+  auto owner = [&](const ContactState& c) { return c.a >= p.first_mobile ? c.a : c.b; };
+  each([&](const ContactState& c) { ++spring_count[owner(c)]; });
   int sum = 0;
   for (int i = 0; i < n; ++i) {
     spring_begin[i] = sum;
@@ -361,7 +369,7 @@ void GraphStepper::Impl::bucketSprings(ForEachContact&& each) {
   owned_springs.resize(sum);
   std::vector<int>& fill = spring_count;  // cursors from each list's start, restored below
   for (int i = 0; i < n; ++i) fill[i] = spring_begin[i];
-  each([&](const Contact& c) { owned_springs[fill[owner(c)]++] = {c.key, c.xi_x, c.xi_y}; });
+  each([&](const ContactState& c) { owned_springs[fill[owner(c)]++] = {c.key, c.xi_x, c.xi_y}; });
   for (int i = 0; i < n; ++i) spring_count[i] = fill[i] - spring_begin[i];
 }
 
@@ -371,7 +379,15 @@ void GraphStepper::Impl::mergeContacts() {
   for (const Band& b : bands) total += b.contacts.size();
   merged.clear();
   merged.reserve(total);
-  for (const Band& b : bands) merged.insert(merged.end(), b.contacts.begin(), b.contacts.end());
+  // Without kept forces (a step that did not keep them, or a layout before any step) the
+  // forces read NaN: only the geometry and the springs are the state's.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const ContactForce unknown{nan, nan, nan, nan};
+  for (const Band& b : bands) {
+    const bool with_forces = b.forces.size() == b.contacts.size() && forces_kept;
+    for (std::size_t k = 0; k < b.contacts.size(); ++k)
+      merged.emplace_back(b.contacts[k], with_forces ? b.forces[k] : unknown);
+  }
   std::sort(merged.begin(), merged.end(), [](const Contact& x, const Contact& y) { return x.key < y.key; });
   merged_current = true;
 }
@@ -520,7 +536,7 @@ void GraphStepper::Impl::narrow(int b) {
   // pass then reads the codes in order. Code: slot * 2 + (owned by the band below), -1 for walls.
   band.endpoint_code.resize(2 * band.contacts.size());
   for (std::size_t k = 0; k < band.contacts.size(); ++k) {
-    const Contact& c = band.contacts[k];
+    const ContactState& c = band.contacts[k];
     for (int side = 0; side < 2; ++side) {
       const std::int32_t i = side == 0 ? c.a : c.b;
       std::int32_t code = -1;
@@ -559,7 +575,7 @@ void GraphStepper::Impl::springs(int b) {
   // one band's list.
   if (band.same_contacts || !springs_indexed) return;
   const int first_mobile = w.particles.first_mobile;
-  for (Contact& c : band.contacts) {
+  for (ContactState& c : band.contacts) {
     const std::int32_t owner = c.a >= first_mobile ? c.a : c.b;
     const SpringRecord* rec = owned_springs.data() + spring_begin[owner];
     for (int k = 0; k < spring_count[owner]; ++k)  // a particle's handful of contacts
@@ -571,26 +587,31 @@ void GraphStepper::Impl::springs(int b) {
   }
 }
 
-template <class Tangential>
+template <class Tangential, bool kCohesion>
 void GraphStepper::Impl::force(int b, const laws::ContactLaw<Tangential>& law) {
   Band& band = bands[b];
-  evaluateForces(w, law, band.contacts.data(), 0, band.contacts.size());
+  const std::size_t n = band.contacts.size();
+  if (forces_kept) {
+    if (band.forces.capacity() < n) band.forces.reserve(n + n / 8 + 64);  // as the contact lists grow
+    band.forces.resize(n);
+  }
+  if (oneBand()) {
+    // The band's list is the whole list in key order: law, cohesion and the serial stepper's
+    // scatter in one pass, which stores no force unless output keeps them.
+    forceAndGather<kCohesion>(w, law, band.contacts.data(), n, forces_kept ? band.forces.data() : nullptr);
+    return;
+  }
+  evaluateForces(w, law, band.contacts.data(), band.forces.data(), 0, n);
 }
 
 void GraphStepper::Impl::cohesion(int b) {
   Band& band = bands[b];
-  applyCohesion(w, band.contacts.data(), 0, band.contacts.size());
+  applyCohesion(w, band.contacts.data(), band.forces.data(), 0, band.contacts.size());
 }
 
 void GraphStepper::Impl::gather(int b) {
   Band& band = bands[b];
   ParticleStore& p = w.particles;
-  if (oneBand()) {
-    // The band's list is the whole list in key order: the serial stepper's scatter sums every
-    // particle's contacts in that order too, and needs no incidence lists.
-    gatherForces(p, band.contacts.data(), band.contacts.size());
-    return;
-  }
   const Band* above = b + 1 < layout.bandCount() ? &bands[b + 1] : nullptr;
   for (std::size_t s = 0; s < band.owned_next.size(); ++s) {
     const std::int32_t i = band.owned_next[s];
@@ -600,7 +621,7 @@ void GraphStepper::Impl::gather(int b) {
     const std::int32_t* v = above ? above->low_ref.data() + above->low_start[s] : nullptr;
     const std::int32_t* v_end = above ? above->low_ref.data() + above->low_start[s + 1] : nullptr;
     double fx = 0.0, fy = 0.0, tau = 0.0;
-    auto add = [&](const Contact& c, std::int32_t ref) {
+    auto add = [&](const ContactForce& c, std::int32_t ref) {
       if ((ref & 1) == 0) {
         fx += c.fx;
         fy += c.fy;
@@ -614,14 +635,14 @@ void GraphStepper::Impl::gather(int b) {
     const std::size_t touching = (u_end - u) + (v_end - v);
     while (v != v_end) {
       if (u != u_end && band.contacts[*u >> 1].key < above->contacts[*v >> 1].key) {
-        add(band.contacts[*u >> 1], *u);
+        add(band.forces[*u >> 1], *u);
         ++u;
       } else {
-        add(above->contacts[*v >> 1], *v);
+        add(above->forces[*v >> 1], *v);
         ++v;
       }
     }
-    for (; u != u_end; ++u) add(band.contacts[*u >> 1], *u);  // most particles: no contact above
+    for (; u != u_end; ++u) add(band.forces[*u >> 1], *u);  // most particles: no contact above
     p.fx[i] = fx;
     p.fy[i] = fy;
     p.tau[i] = tau;
@@ -659,7 +680,7 @@ void GraphStepper::Impl::analysis(int b) {
   const double in_range = -w.params.contactRange();
   std::uint64_t in = 0, rod_pairs = 0, wall_pairs = 0;
   std::int32_t last_a = -1, last_b = -1;
-  for (const Contact& c : band.contacts) {
+  for (const ContactState& c : band.contacts) {
     if (c.delta < in_range) continue;
     ++in;
     if (c.a == last_a && c.b == last_b) continue;
@@ -704,9 +725,13 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
       edge(prev, s);
       prev = s;
     }
-    const int f = add(tag("force", b), [this, b, law] { force(b, law); });
+    const int f = add(tag("force", b), [this, b, law] { force<Tangential, kCohesion>(b, law); });
     edge(prev, f);
     prev = f;
+    if (oneBand()) {  // the force node did the cohesion and the gather too
+      last_force[b] = prev;
+      continue;
+    }
     if constexpr (kCohesion) {
       const int c = add(tag("cohesion", b), [this, b] { cohesion(b); });
       edge(prev, c);
@@ -714,7 +739,8 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
     }
     last_force[b] = prev;
   }
-  for (int b = 0; b < B; ++b) gat[b] = add(tag("gather", b), [this, b] { gather(b); });
+  if (!oneBand())
+    for (int b = 0; b < B; ++b) gat[b] = add(tag("gather", b), [this, b] { gather(b); });
   for (int b = 0; b < B; ++b) cor[b] = add(tag("correct", b), [this, b, integrator] { correct(b, integrator); });
   for (int b = 0; b < B; ++b) {
     edgeFromStart(pred[b]);
@@ -723,6 +749,10 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
     edge(binn[b], bp[b]);
     if (b > 0) edge(binn[b - 1], bp[b]);  // the band below's particles reach into b
     edge(bp[b], np[b]);
+    if (oneBand()) {
+      edge(last_force[b], cor[b]);
+      continue;
+    }
     edge(last_force[b], gat[b]);
     if (b + 1 < B) edge(last_force[b + 1], gat[b]);  // contacts above b hold b's too
     edge(gat[b], cor[b]);
@@ -772,6 +802,10 @@ void GraphStepper::particlesChanged() {
   impl_->rebuild(threads_);
 }
 
+void GraphStepper::recordForcesOfNextStep() { impl_->keep_next = true; }
+
+bool GraphStepper::forcesKept() const { return impl_->forces_kept; }
+
 const ContactList& GraphStepper::contacts() const {
   impl_->merged_asked = true;
   impl_->mergeContacts();
@@ -800,7 +834,7 @@ std::vector<std::pair<std::string, std::size_t>> GraphStepper::memoryParts() con
   for (const Band& b : m.bands) {
     ownership += bytes(b.owned) + bytes(b.owned_next) + bytes(b.far_movers) + bytes(b.members);
     pairs += bytes(b.pairs);
-    contacts += bytes(b.contacts);
+    contacts += bytes(b.contacts) + bytes(b.forces);
     incidence += bytes(b.own_start) + bytes(b.own_ref) + bytes(b.low_start) + bytes(b.low_ref) +
                  bytes(b.endpoint_code);
     springs += bytes(b.rewrite_queue);
@@ -829,6 +863,9 @@ void GraphStepper::step() {
   if (m.laid_out_for != w.particles.size()) particlesChanged();
   m.merged_current = false;  // the bands now hold the contacts (also when the step throws)
   if (!m.merged_asked) ContactList().swap(m.merged);
+  m.forces_kept = !m.opt.forces_on_request || !m.oneBand() || m.keep_next;
+  m.keep_next = false;
+  if (!m.forces_kept) std::vector<ContactForce>().swap(m.bands[0].forces);
   m.arena.execute([&] {
 #ifdef RODS_TSAN
     __tsan_release(&m.start_token);

@@ -5,6 +5,7 @@
 //   predict/b -> [all predicts] -> bin/b -> broadphase/b -> narrowphase/b -> springs/b -> force/b
 //     -> cohesion/b -> gather/b -> correct/b -> analysis/b
 //
+// (with one band, one thread, force/0 does the cohesion and the gather too: forceAndGather)
 // with the cross-band edges the data needs: bin/b waits for every predict (a particle may have
 // moved into b from anywhere), broadphase/b for bin/{b-1,b}, gather/b for the forces of bands
 // {b, b+1} (a particle's contacts live in its band and the one above). springs/ exists only with
@@ -35,6 +36,10 @@ struct GraphOptions {
   // until some vertex has moved half of it (0: found every step). Results do not depend on it.
   double skin = kDefaultSkin;
   static constexpr double kDefaultSkin = 0.05;
+  // One band (one thread) then stores no contact force, except in the steps announced by
+  // recordForcesOfNextStep(): after the others contacts() has NaN forces (its geometry and
+  // springs are whole). Results do not depend on it.
+  bool forces_on_request = false;
 };
 
 // Computed by the graph's analysis node (GraphOptions::analysis) from the step's state.
@@ -63,6 +68,10 @@ class GraphStepper {
   // The state's contacts after the last step, sorted by key, as the serial stepper keeps them:
   // merged from the bands at the first call after a step (the bands own them while stepping).
   const ContactList& contacts() const;
+  // The next step keeps its contact forces for contacts() (GraphOptions::forces_on_request).
+  void recordForcesOfNextStep();
+  // The last step kept its contact forces: contacts() has them.
+  bool forcesKept() const;
   // Call after adding particles to the world between steps.
   void particlesChanged();
 

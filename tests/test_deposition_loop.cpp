@@ -74,6 +74,9 @@ struct SmallRun {
   }
   LoopOutcome run(Recorder& recorder, const std::function<int()>& interrupt = {}) {
     SerialLoopStepper stepper(world);
+    return runWith(stepper, recorder, interrupt);
+  }
+  LoopOutcome runWith(LoopStepper& stepper, Recorder& recorder, const std::function<int()>& interrupt = {}) {
     DepositionLoop loop(settings, world, feeder, progress, stepper);
     recorder.world = &world;
     loop.addObserver(recorder);
@@ -82,7 +85,84 @@ struct SmallRun {
   }
 };
 
+// A stepper that, like the graph stepper on one thread in a deposition, keeps the contacts'
+// forces only after the steps announced to it; the notifications that carry contacts check that
+// they come after such a step.
+struct AnnouncedForcesStepper final : LoopStepper {
+  explicit AnnouncedForcesStepper(World& w) : world(w), serial(w) {}
+  World& world;
+  SerialLoopStepper serial;
+  bool announced = false, kept = true;
+  std::vector<std::uint64_t> kept_steps;
+  void step() override {
+    serial.step();
+    kept = announced;
+    announced = false;
+    if (kept) kept_steps.push_back(world.step);
+  }
+  void particlesChanged() override { serial.particlesChanged(); }
+  const ContactList& contacts() const override { return serial.contacts(); }
+  const StepStats& lastStats() const override { return serial.lastStats(); }
+  void recordForcesOfNextStep() override { announced = true; }
+  bool contactForcesKept() const override { return kept; }
+};
+
+struct KeptForcesChecker final : DepositionObserver {
+  const AnnouncedForcesStepper* stepper = nullptr;
+  int stored = 0, without_forces = 0;
+  void check() { ++stored, without_forces += stepper->kept ? 0 : 1; }
+  void started(const World&, const ContactList&, const RunProgress&, bool) override { check(); }
+  void goodState(const World&, const ContactList&, const RunProgress&, bool) override { check(); }
+  void checkpointDue(const World&, const ContactList&, const RunProgress&) override { check(); }
+  void finished(const World&, const ContactList&, const RunProgress&, const LoopOutcome&) override { check(); }
+};
+
 }  // namespace
+
+TEST_CASE("the loop asks for the contact forces of every step whose contacts it passes on", "[loop]") {
+  SmallRun run;
+  run.settings.stop.max_steps = 3000;
+  run.settings.checkpoint_every_steps = 750;  // not a multiple of the series rows
+  AnnouncedForcesStepper stepper(run.world);
+  Recorder r;
+  r.world = &run.world;
+  KeptForcesChecker checker;
+  checker.stepper = &stepper;
+  {
+    DepositionLoop loop(run.settings, run.world, run.feeder, run.progress, stepper);
+    loop.addObserver(r);
+    loop.addObserver(checker);
+    CHECK(loop.run(true).step == 3000);
+  }
+  CHECK(r.checkpoints == 3);  // 750, 1500, 2250
+  CHECK(checker.stored == 1 + 30 + 3 + 1);
+  CHECK(checker.without_forces == 0);
+  // Series rows (30, the last the step limit), checkpoints by count off the rows (750, 2250),
+  // every 256th step (11, none a row) and nothing else: the other steps keep no forces.
+  CHECK(stepper.kept_steps.size() == 30 + 2 + 11);
+  CHECK(stepper.kept_steps.back() == 3000);
+
+  SECTION("an interruption after a step without them takes one more step, which keeps them") {
+    SmallRun again;
+    AnnouncedForcesStepper s2(again.world);
+    Recorder r2;
+    KeptForcesChecker c2;
+    c2.stepper = &s2;
+    int asked = 0;
+    DepositionLoop loop(again.settings, again.world, again.feeder, again.progress, s2);
+    r2.world = &again.world;
+    loop.addObserver(r2);
+    loop.addObserver(c2);
+    loop.setInterruptCheck([&] { return ++asked == 251 ? 15 : 0; });  // asked once, before step 251
+    const LoopOutcome end = loop.run(true);
+    CHECK(end.kind == LoopOutcome::Kind::Interrupted);
+    CHECK(end.signal == 15);
+    CHECK(again.world.step == 251);
+    CHECK(asked == 251);  // the signal is kept, not asked for again
+    CHECK(c2.without_forces == 0);
+    CHECK(r2.events.back() == "finished@251");
+  }
+}
 
 TEST_CASE("the loop tells its observers each cadence, in order, and the step limit that stopped it", "[loop]") {
   SmallRun run;

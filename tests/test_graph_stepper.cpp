@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <map>
 #include <set>
 
@@ -376,9 +378,63 @@ TEST_CASE("memory by part: the parts sum to memoryBytes and hold what the state 
   }
   CHECK(sum == g.memoryBytes());
   CHECK(part.size() == 9);
-  // The bands' contacts and the merged copy, each at least the list itself.
-  CHECK(part["contacts"] >= 2 * contacts.size() * sizeof(Contact));
+  // The bands' contacts (states and, on several bands, forces) and the merged copy.
+  CHECK(part["contacts"] >= contacts.size() * (sizeof(Contact) + sizeof(ContactState) + sizeof(ContactForce)));
   // Gear's 6 columns of x, y and theta per particle, and the forces.
   CHECK(part["particles"] >= std::size_t(w.particles.size()) * (18 + 3) * sizeof(double));
   CHECK(part["springs"] > 0);  // the springs by owner, from the last step that found pairs
+}
+
+TEST_CASE("one band keeps the contact forces only for the steps asked, and steps the same bits",
+          "[graph][forces]") {
+  const World pile = kickedPile(300, 1e3, 0.5);  // cohesive and frictional: every force pass
+  World wa = pile, wl = pile;
+  GraphOptions always;
+  always.threads = 1;
+  GraphOptions lean = always;
+  lean.forces_on_request = true;
+  GraphStepper a(wa, always), l(wl, lean);
+  REQUIRE(l.bandCount() == 1);
+  // One band: the force node does the cohesion and the gather as well.
+  CHECK(stages(l) == std::set<std::string>{"predict", "predicted", "bin", "broadphase", "narrowphase", "springs",
+                                           "force", "correct"});
+  auto same_bits = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  int kept_steps = 0, compared = 0;
+  for (int k = 1; k <= 300; ++k) {
+    const bool ask = k % 60 == 0;
+    if (ask) l.recordForcesOfNextStep();
+    a.step();
+    l.step();
+    REQUIRE(l.forcesKept() == ask);
+    CHECK(a.forcesKept());
+    if (k % 20 != 0 && !ask) continue;
+    const ContactList& ca = a.contacts();
+    const ContactList& cl = l.contacts();
+    REQUIRE(ca.size() == cl.size());
+    REQUIRE(!ca.empty());
+    int mismatches = 0;
+    for (std::size_t i = 0; i < ca.size(); ++i) {
+      const Contact &x = ca[i], &y = cl[i];
+      const bool state = x.key == y.key && x.a == y.a && x.b == y.b && same_bits(x.nx, y.nx) &&
+                         same_bits(x.ny, y.ny) && same_bits(x.px, y.px) && same_bits(x.py, y.py) &&
+                         same_bits(x.delta, y.delta) && same_bits(x.xi_x, y.xi_x) && same_bits(x.xi_y, y.xi_y);
+      const bool forces = ask ? same_bits(x.fx, y.fx) && same_bits(x.fy, y.fy) && same_bits(x.tau_a, y.tau_a) &&
+                                    same_bits(x.tau_b, y.tau_b)
+                              : std::isnan(y.fx) && std::isnan(y.fy) && std::isnan(y.tau_a) && std::isnan(y.tau_b);
+      mismatches += state && forces ? 0 : 1;
+    }
+    CHECK(mismatches == 0);
+    ++compared;
+    kept_steps += ask ? 1 : 0;
+  }
+  CHECK(kept_steps == 5);
+  CHECK(compared == 15);
+  CHECK(stateHash(wl, l.contacts()) == stateHash(wa, a.contacts()));
+  CHECK(stateHash(wl, l.contacts()) == serialHash(pile, 300));
+  // Without kept forces the one band holds 72 bytes a contact, not 104.
+  l.step();
+  std::map<std::string, std::size_t> la, ll;
+  for (const auto& [name, bytes] : a.memoryParts()) la[name] = bytes;
+  for (const auto& [name, bytes] : l.memoryParts()) ll[name] = bytes;
+  CHECK(ll["contacts"] < la["contacts"]);
 }

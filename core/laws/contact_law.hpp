@@ -25,8 +25,10 @@ struct ContactLaw {
 
   static constexpr bool kFriction = Tangential::enabled;
 
-  // Fills c.fx, c.fy, c.tau_a, c.tau_b (and updates the spring) from the contact geometry.
-  void apply(Contact& c, const BodyMotion& a, const BodyMotion& b, double m_eff, double dt) const {
+  // Sets `out` (force and torques) and updates c's spring from the contact geometry. A Contact
+  // passes itself as both.
+  void apply(ContactState& c, ContactForce& out, const BodyMotion& a, const BodyMotion& b, double m_eff,
+             double dt) const {
     const Vec2 n(c.nx, c.ny);
     const Vec2 p(c.px, c.py);
     const Vec2 ra = p - a.centre, rb = p - b.centre;
@@ -40,10 +42,13 @@ struct ContactLaw {
       c.xi_x = xi.x();
       c.xi_y = xi.y();
     }
-    c.fx = f.x();
-    c.fy = f.y();
-    c.tau_a = cross(ra, f);
-    c.tau_b = -cross(rb, f);
+    out.fx = f.x();
+    out.fy = f.y();
+    out.tau_a = cross(ra, f);
+    out.tau_b = -cross(rb, f);
+  }
+  void apply(Contact& c, const BodyMotion& a, const BodyMotion& b, double m_eff, double dt) const {
+    apply(c, c, a, b, m_eff, dt);
   }
 };
 
@@ -55,19 +60,22 @@ ContactLaw<Tangential> makeLaw(const ModelParams& p) {
   return law;
 }
 
-// Adds the constant attraction -F_c phi n (on a; +F_c phi n on b) and its torques to a contact
-// that already holds its repulsive and tangential force (phi: constant_cohesion.hpp).
-inline void addCohesion(Contact& c, const ConstantCohesion& law, const BodyMotion& a,
-                        const BodyMotion& b) {
+// Adds the constant attraction -F_c phi n (on a; +F_c phi n on b) and its torques to `out`, which
+// already holds the contact's repulsive and tangential force (phi: constant_cohesion.hpp).
+inline void addCohesion(const ContactState& c, ContactForce& out, const ConstantCohesion& law,
+                        const BodyMotion& a, const BodyMotion& b) {
   const Vec2 n(c.nx, c.ny);
   const Vec2 p(c.px, c.py);
   const Vec2 ra = p - a.centre, rb = p - b.centre;
   const Vec2 v_rel = a.velocity + crossZ(a.omega, ra) - b.velocity - crossZ(b.omega, rb);
   const Vec2 f = -law.attraction(-c.delta, v_rel.dot(n)) * n;
-  c.fx += f.x();
-  c.fy += f.y();
-  c.tau_a += cross(ra, f);
-  c.tau_b -= cross(rb, f);
+  out.fx += f.x();
+  out.fy += f.y();
+  out.tau_a += cross(ra, f);
+  out.tau_b -= cross(rb, f);
+}
+inline void addCohesion(Contact& c, const ConstantCohesion& law, const BodyMotion& a, const BodyMotion& b) {
+  addCohesion(c, c, law, a, b);
 }
 
 }  // namespace rods::laws

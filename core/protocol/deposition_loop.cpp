@@ -40,6 +40,12 @@ void DepositionLoop::feed() {
   }
 }
 
+bool DepositionLoop::contactsWantedAfter(std::uint64_t step) const {
+  return step % s_.stop.series_every == 0 || (step & 255) == 0 ||
+         (s_.checkpoint_every_steps > 0 && step % s_.checkpoint_every_steps == 0) ||
+         (s_.stop.max_steps > 0 && step >= s_.stop.max_steps);
+}
+
 std::string DepositionLoop::seriesRow(std::string& stop) {
   World& w = world_;
   RunProgress& pr = pr_;
@@ -133,15 +139,20 @@ LoopOutcome DepositionLoop::run(bool fresh) {
     const RunProgress& pr = currentProgress();
     tell([&](DepositionObserver& o) { o.started(w, stepper_.contacts(), pr, fresh); });
   }
+  int pending_signal = 0;  // an interruption that waits for a step that keeps its contacts' forces
   while (stop.empty()) {
-    if (interrupted_) {
-      if (const int signal = interrupted_()) {
-        out.kind = LoopOutcome::Kind::Interrupted;
-        out.signal = signal;
-        break;
+    if (interrupted_ || pending_signal) {
+      if (const int signal = pending_signal ? pending_signal : interrupted_()) {
+        if (stepper_.contactForcesKept()) {  // the checkpoint stores them
+          out.kind = LoopOutcome::Kind::Interrupted;
+          out.signal = signal;
+          break;
+        }
+        pending_signal = signal;  // one more step, which keeps them
       }
     }
     feed();
+    if (pending_signal || contactsWantedAfter(w.step + 1)) stepper_.recordForcesOfNextStep();
     try {
       stepper_.step();
     } catch (const std::runtime_error& e) {

@@ -60,6 +60,10 @@ class DepositionLoop {
   std::string seriesRow(std::string& stop);
   LoopStatus status();
   LoopOutcome unstable(const std::string& why);
+  // The steps after which the loop passes the contacts to its observers, which store their
+  // forces (series rows, checkpoints, the step limit, every 256th step for the checkpoints by
+  // time and the interruptions): the stepper keeps the contact forces of those steps only.
+  bool contactsWantedAfter(std::uint64_t step) const;
 
   Settings s_;
   World& world_;

@@ -19,8 +19,13 @@ class LoopStepper {
   virtual void step() = 0;
   // After particles were added to the world between steps.
   virtual void particlesChanged() = 0;
-  // The state's contacts after the last step, sorted by key: the stepper owns them.
+  // The state's contacts after the last step, sorted by key: the stepper owns them. A stepper may
+  // leave their forces NaN (geometry and springs whole) after a step not announced by
+  // recordForcesOfNextStep().
   virtual const ContactList& contacts() const = 0;
+  virtual void recordForcesOfNextStep() {}
+  // contacts() holds the last step's forces (or, before any step, the history's).
+  virtual bool contactForcesKept() const { return true; }
   virtual const StepStats& lastStats() const = 0;
   // The in-situ columns of the last step for `rods` mobile rods; none when not measured.
   virtual std::optional<InSituColumns> inSitu(int /*rods*/) const { return std::nullopt; }
