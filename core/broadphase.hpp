@@ -35,24 +35,25 @@ struct CellGrid {
 };
 
 // Finds the overlapping pairs among `members` whose home cell lies in rows [row0, row1), with
-// every box grown by `grow_by` on each side (the Verlet skin's half; 0: the boxes as they are).
-// Members must be ascending indices; indices below first_mobile are fixed and never paired
-// together. Appends (id_lo << 32 | id_hi) to `pairs`, sorted ascending within this call.
+// every box (box_of(i), an Aabb) grown by `grow_by` on each side (the Verlet skin's half; 0: the
+// boxes as they are). Members must be ascending indices; indices below first_mobile are fixed
+// and never paired together. Appends (id_lo << 32 | id_hi) to `pairs`, sorted ascending within
+// this call.
 class CellPairFinder {
  public:
-  void findPairs(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
-                 double grow_by, const std::int32_t* members, std::size_t member_count,
-                 const std::uint32_t* ids, int first_mobile, std::vector<std::uint64_t>& pairs) {
-    findPairsIf(grid, row0, row1, boxes, grow_by, members, member_count, ids, first_mobile, pairs,
+  template <class BoxOf>
+  void findPairs(const CellGrid& grid, int row0, int row1, BoxOf&& box_of, double grow_by,
+                 const std::int32_t* members, std::size_t member_count, const std::uint32_t* ids,
+                 int first_mobile, std::vector<std::uint64_t>& pairs) {
+    findPairsIf(grid, row0, row1, box_of, grow_by, members, member_count, ids, first_mobile, pairs,
                 [](std::uint64_t) { return true; });
   }
   // The same, appending only the pairs for which keep(pair) is true (a cheaper test than the
   // narrowphase's, before the pair is stored and sorted).
-  template <class Keep>
-  void findPairsIf(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
-                   double grow_by, const std::int32_t* members, std::size_t member_count,
-                   const std::uint32_t* ids, int first_mobile, std::vector<std::uint64_t>& pairs,
-                   Keep&& keep);
+  template <class BoxOf, class Keep>
+  void findPairsIf(const CellGrid& grid, int row0, int row1, BoxOf&& box_of, double grow_by,
+                   const std::int32_t* members, std::size_t member_count, const std::uint32_t* ids,
+                   int first_mobile, std::vector<std::uint64_t>& pairs, Keep&& keep);
   std::size_t memoryBytes() const {
     return (cell_start_.capacity() + entries_.capacity()) * sizeof(std::int32_t);
   }
@@ -60,20 +61,60 @@ class CellPairFinder {
  private:
   static Aabb grown(const Aabb& b, double by) { return Aabb{b.x0 - by, b.y0 - by, b.x1 + by, b.y1 + by}; }
   // Bins the members into the cells of rows [row0, row1); false when there are no rows.
-  bool bin(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes, double grow_by,
-           const std::int32_t* members, std::size_t member_count);
+  template <class BoxOf>
+  bool bin(const CellGrid& grid, int row0, int row1, BoxOf&& box_of, double grow_by, const std::int32_t* members,
+           std::size_t member_count);
 
   std::vector<std::int32_t> cell_start_;  // CSR offsets over the band's cells
   std::vector<std::int32_t> entries_;     // member indices grouped by cell
 };
 
-template <class Keep>
-void CellPairFinder::findPairsIf(const CellGrid& grid, int row0, int row1, const std::vector<Aabb>& boxes,
-                                 double grow_by, const std::int32_t* members, std::size_t member_count,
-                                 const std::uint32_t* ids, int first_mobile,
-                                 std::vector<std::uint64_t>& pairs, Keep&& keep) {
+template <class BoxOf>
+bool CellPairFinder::bin(const CellGrid& grid, int row0, int row1, BoxOf&& box_of, double grow_by,
+                         const std::int32_t* members, std::size_t member_count) {
+  const int nx = grid.nx;
+  const int rows = row1 - row0;
+  if (rows <= 0) return false;
+  // Member m's cells: columns cx0..cx1 of the band's rows cy0..cy1 (none when cy0 > cy1). Found
+  // twice (count, then fill) rather than stored: the finder's scratch stays small.
+  struct Cells {
+    int cx0, cy0, cx1, cy1;
+  };
+  auto cellsOf = [&](std::size_t m) {
+    const Aabb b = grown(box_of(members[m]), grow_by);
+    // Cell indices are clamped into the grid (monotonically), so the home-cell rule stays exact.
+    const int cy0 = grid.cellY(b.y0), cy1 = grid.cellY(b.y1);
+    if (cy1 < row0 || cy0 >= row1) return Cells{0, 0, -1, -1};
+    return Cells{grid.cellX(b.x0), std::max(cy0, row0) - row0, grid.cellX(b.x1), std::min(cy1, row1 - 1) - row0};
+  };
+  const std::size_t cells = static_cast<std::size_t>(nx) * rows;
+  cell_start_.assign(cells + 1, 0);
+  for (std::size_t m = 0; m < member_count; ++m) {
+    const Cells r = cellsOf(m);
+    for (int cy = r.cy0; cy <= r.cy1; ++cy)
+      for (int cx = r.cx0; cx <= r.cx1; ++cx) ++cell_start_[cy * nx + cx + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  entries_.resize(cell_start_.back());
+  // Filled from the back, members in descending order, so that each cell's list ascends; each
+  // cursor cell_start_[c + 1] (the end of cell c) ends at the start of cell c.
+  for (std::size_t m = member_count; m-- > 0;) {
+    const Cells r = cellsOf(m);
+    for (int cy = r.cy0; cy <= r.cy1; ++cy)
+      for (int cx = r.cx0; cx <= r.cx1; ++cx) entries_[--cell_start_[cy * nx + cx + 1]] = members[m];
+  }
+  // Now cell_start_[c + 1] is the start of cell c: shift down by one, the total at the end.
+  for (std::size_t c = 0; c < cells; ++c) cell_start_[c] = cell_start_[c + 1];
+  cell_start_[cells] = static_cast<std::int32_t>(entries_.size());
+  return true;
+}
+
+template <class BoxOf, class Keep>
+void CellPairFinder::findPairsIf(const CellGrid& grid, int row0, int row1, BoxOf&& box_of, double grow_by,
+                                 const std::int32_t* members, std::size_t member_count, const std::uint32_t* ids,
+                                 int first_mobile, std::vector<std::uint64_t>& pairs, Keep&& keep) {
   const std::size_t first_pair = pairs.size();
-  if (!bin(grid, row0, row1, boxes, grow_by, members, member_count)) return;
+  if (!bin(grid, row0, row1, box_of, grow_by, members, member_count)) return;
   const int nx = grid.nx;
   const int rows = row1 - row0;
   for (int cy = 0; cy < rows; ++cy) {
@@ -82,11 +123,11 @@ void CellPairFinder::findPairsIf(const CellGrid& grid, int row0, int row1, const
       const std::int32_t begin = cell_start_[c], end = cell_start_[c + 1];
       for (std::int32_t u = begin; u < end; ++u) {
         const int i = entries_[u];
-        const Aabb bi = grown(boxes[i], grow_by);
+        const Aabb bi = grown(box_of(i), grow_by);
         for (std::int32_t v = u + 1; v < end; ++v) {
           const int j = entries_[v];
           if (j < first_mobile) continue;  // members ascend: j > i, so both are fixed
-          const Aabb bj = grown(boxes[j], grow_by);
+          const Aabb bj = grown(box_of(j), grow_by);
           if (!bi.overlaps(bj)) continue;
           // Report the pair only from the cell of the intersection's lower-left corner.
           if (grid.cellX(std::max(bi.x0, bj.x0)) != cx || grid.cellY(std::max(bi.y0, bj.y0)) != cy + row0)

@@ -34,8 +34,9 @@ void SerialStepper::stepWith(const Integrator& integrator, const Law& law) {
   predictRange<Integrator>(p.y, m0, n);
   predictRange<Integrator>(p.th, m0, n);
 
-  computeGeometry(w, geometry_, range, 0, n);
-  broadphase_.findPairs(geometry_.boxes, p.id.data(), m0, cell_size_, pairs_);
+  boxes_.resize(n);
+  for (int i = 0; i < n; ++i) boxes_[i] = computeGeometryOf(w, geometry_, range, i);
+  broadphase_.findPairs(boxes_, p.id.data(), m0, cell_size_, pairs_);
 
   next_contacts_.clear();
   NarrowphaseStats np;

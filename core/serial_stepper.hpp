@@ -46,6 +46,7 @@ class SerialStepper {
   World& w_;
   double cell_size_ = 1.0;
   WorldGeometry geometry_;
+  std::vector<Aabb> boxes_;  // every particle's, for the broadphase
   CellBroadphase broadphase_;
   std::vector<std::uint64_t> pairs_;
   ContactList contacts_;

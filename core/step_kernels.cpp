@@ -28,7 +28,6 @@ void WorldGeometry::layout(const World& w) {
     shape_info.push_back(info);
   }
   vy.resize(offset[n]);
-  boxes.resize(n);
   rods_only = std::all_of(shape_info.begin(), shape_info.end(), [](const ShapeInfo& s) {
     return s.vertex_count == 2 && s.edge_count == 1 && s.inv_edge2 > 0.0;
   });
@@ -55,7 +54,7 @@ double broadphaseCellSize(const World& w, double in_diameters) {
   return std::max(diameter, 0.7 * longest);
 }
 
-void computeGeometryOfPolygon(const World& w, WorldGeometry& g, double margin, int i) {
+Aabb computeGeometryOfPolygon(const World& w, WorldGeometry& g, double margin, int i) {
   const ParticleStore& p = w.particles;
   const Shape& s = w.shapes[p.shape[i]];
   const double c = std::cos(p.th[0][i]), sn = std::sin(p.th[0][i]);
@@ -76,11 +75,11 @@ void computeGeometryOfPolygon(const World& w, WorldGeometry& g, double margin, i
       box.x1 = std::max(box.x1, x); box.y1 = std::max(box.y1, y);
     }
   }
-  g.boxes[i] = Aabb{box.x0 - r, box.y0 - r, box.x1 + r, box.y1 + r};
+  return Aabb{box.x0 - r, box.y0 - r, box.x1 + r, box.y1 + r};
 }
 
-void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin, int end) {
-  for (int i = begin; i < end; ++i) computeGeometryOf(w, g, margin, i);
+void computeGeometry(const World& w, WorldGeometry& g, int begin, int end) {
+  for (int i = begin; i < end; ++i) computeGeometryOf(w, g, 0.0, i);
 }
 
 namespace {
@@ -102,14 +101,19 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
   if (g.rods_only) {  // nearly every scene: rods in a box of rod-shaped walls
     const std::uint32_t* shape = w.particles.shape.data();
     const WorldGeometry::ShapeInfo* info = g.shape_info.data();
-    const Aabb* boxes = g.boxes.data();
+    const double* vx = g.vx.data();
+    const double* vy = g.vy.data();
+    const double half_range = 0.5 * range;
     for (std::size_t k = begin; k < end; ++k) {
       const std::uint32_t id_a = static_cast<std::uint32_t>(pairs[k] >> 32);
       const std::uint32_t id_b = static_cast<std::uint32_t>(pairs[k]);
       const int a = static_cast<int>(id_a), b = static_cast<int>(id_b);  // ids are indices
-      if (!boxes[a].overlaps(boxes[b])) continue;  // as below
       const WorldGeometry::ShapeInfo& ia = info[shape[a]];
       const WorldGeometry::ShapeInfo& ib = info[shape[b]];
+      // As below, the boxes from the vertices (boxOf's arithmetic).
+      const Aabb box_a = WorldGeometry::rodBox(vx[2 * a], vy[2 * a], vx[2 * a + 1], vy[2 * a + 1], ia.radius + half_range);
+      const Aabb box_b = WorldGeometry::rodBox(vx[2 * b], vy[2 * b], vx[2 * b + 1], vy[2 * b + 1], ib.radius + half_range);
+      if (!box_a.overlaps(box_b)) continue;
       const WorldShape sa{g.vx.data() + 2 * a, g.vy.data() + 2 * a, 2, 1, ia.radius, ia.inv_edge2};
       const WorldShape sb{g.vx.data() + 2 * b, g.vy.data() + 2 * b, 2, 1, ib.radius, ib.inv_edge2};
       if (forEachRodRodContact(sa, sb, range, emitFor(id_a, id_b, a, b))) ++stats.core_crossings;
@@ -122,7 +126,7 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
     const int a = static_cast<int>(id_a), b = static_cast<int>(id_b);  // ids are indices
     // Kept pairs (the Verlet skin) are found with grown boxes: those whose boxes do not overlap
     // now cannot touch, and are skipped for four comparisons.
-    if (!g.boxes[a].overlaps(g.boxes[b])) continue;
+    if (!g.boxOf(w, a, range).overlaps(g.boxOf(w, b, range))) continue;
     const WorldShape sa = g.shapeOf(w, a), sb = g.shapeOf(w, b);
     auto emit = emitFor(id_a, id_b, a, b);
     if (isRodShape(sa) && isRodShape(sb)) {  // nearly every pair: rods and walls

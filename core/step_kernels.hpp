@@ -15,11 +15,12 @@
 
 namespace rods {
 
-// World-frame vertices of every particle, flat, with a CSR offset per particle.
+// World-frame vertices of every particle, flat, with a CSR offset per particle. Bounding boxes are
+// not stored: boxOf() computes one from the vertices where it is needed (the pair finding, the
+// narrowphase's quick rejection), so a step writes and keeps 32 bytes less per particle.
 struct WorldGeometry {
   std::vector<std::int32_t> offset;  // size n + 1
   std::vector<double> vx, vy;
-  std::vector<Aabb> boxes;
 
   // Sizes the buffers for the particles' shapes and copies the shapes' table below (call when
   // particles or shapes were added or changed).
@@ -41,6 +42,22 @@ struct WorldGeometry {
     const int o = offset[i];
     return WorldShape{vx.data() + o, vy.data() + o, s.vertex_count, s.edge_count, s.radius, s.inv_edge2};
   }
+  // Particle i's box, grown by margin / 2 beyond its sweep radius: two boxes overlap whenever the
+  // shapes are within `margin` of each other. Bit for bit the box computeGeometryOf returns.
+  Aabb boxOf(const World& w, int i, double margin) const {
+    const int o = offset[i], end = offset[i + 1];
+    const double r = shape_info[w.particles.shape[i]].radius + 0.5 * margin;
+    if (end - o == 2) return rodBox(vx[o], vy[o], vx[o + 1], vy[o + 1], r);
+    Aabb box{vx[o], vy[o], vx[o], vy[o]};
+    for (int k = o + 1; k < end; ++k) {
+      box.x0 = std::min(box.x0, vx[k]); box.y0 = std::min(box.y0, vy[k]);
+      box.x1 = std::max(box.x1, vx[k]); box.y1 = std::max(box.y1, vy[k]);
+    }
+    return Aabb{box.x0 - r, box.y0 - r, box.x1 + r, box.y1 + r};
+  }
+  static Aabb rodBox(double x0, double y0, double x1, double y1, double r) {
+    return Aabb{std::min(x0, x1) - r, std::min(y0, y1) - r, std::max(x0, x1) + r, std::max(y0, y1) + r};
+  }
 };
 
 // Broadphase cell edge: `in_diameters` sweep diameters if > 0, else 0.7 of the longest mobile
@@ -50,20 +67,17 @@ double broadphaseCellSize(const World& w, double in_diameters);
 // The largest sweep diameter among the mobile particles' shapes (1 when there are none).
 double broadphaseSweepDiameter(const World& w);
 
-// Transforms body vertices to world frame and computes bounding boxes grown by margin/2, so two
-// boxes overlap whenever the shapes are within `margin` of each other.
-void computeGeometry(const World& w, WorldGeometry& g, double margin, int begin, int end);
+// Transforms body vertices of particles [begin, end) to world frame.
+void computeGeometry(const World& w, WorldGeometry& g, int begin, int end);
 
-// computeGeometry for one particle (the predict pass calls it per owned rod). 2-vertex shapes,
-// nearly every particle, read the flat shape table; others go through the general loop.
-void computeGeometryOfPolygon(const World& w, WorldGeometry& g, double margin, int i);
-inline void computeGeometryOf(const World& w, WorldGeometry& g, double margin, int i) {
+// computeGeometry for one particle (the predict pass calls it per owned rod); returns its box
+// grown by margin / 2 (WorldGeometry::boxOf). 2-vertex shapes, nearly every particle, read the
+// flat shape table; others go through the general loop.
+Aabb computeGeometryOfPolygon(const World& w, WorldGeometry& g, double margin, int i);
+inline Aabb computeGeometryOf(const World& w, WorldGeometry& g, double margin, int i) {
   const ParticleStore& p = w.particles;
   const WorldGeometry::ShapeInfo& s = g.shape_info[p.shape[i]];
-  if (s.vertex_count != 2) {
-    computeGeometryOfPolygon(w, g, margin, i);
-    return;
-  }
+  if (s.vertex_count != 2) return computeGeometryOfPolygon(w, g, margin, i);
   const double c = std::cos(p.th[0][i]), sn = std::sin(p.th[0][i]);
   const double cx = p.x[0][i], cy = p.y[0][i];
   const int o = g.offset[i];
@@ -74,7 +88,7 @@ inline void computeGeometryOf(const World& w, WorldGeometry& g, double margin, i
   g.vy[o] = y0;
   g.vx[o + 1] = x1;
   g.vy[o + 1] = y1;
-  g.boxes[i] = Aabb{std::min(x0, x1) - r, std::min(y0, y1) - r, std::max(x0, x1) + r, std::max(y0, y1) + r};
+  return WorldGeometry::rodBox(x0, y0, x1, y1, r);
 }
 
 struct NarrowphaseStats {
@@ -84,7 +98,7 @@ struct NarrowphaseStats {
 };
 
 // Appends the feature contacts of pairs [begin, end) (id pairs, sorted) in key order; pairs whose
-// boxes in g do not overlap are skipped (a kept pair list may hold them).
+// boxes (boxOf with margin `range`) do not overlap are skipped (a kept pair list may hold them).
 void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                  std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
                  NarrowphaseStats& stats);

@@ -96,7 +96,7 @@ struct GraphStepper::Impl {
   WorldGeometry geometry;
   std::vector<Band> bands;
   std::vector<std::int32_t> walls;
-  std::vector<std::int32_t> band_of, slot_of;
+  std::vector<std::int32_t> band_of, slot_of;  // several bands: each particle's band and slot in it
   // The Verlet skin: candidate pairs are found with boxes grown by skin / 2 on each side and kept
   // (with the ownership of particles by bands) until some vertex has moved skin / 2 since.
   double skin = 0.0;
@@ -210,7 +210,8 @@ void GraphStepper::Impl::rebuild(int threads) {
   const int n = p.size();
   const double range = w.params.detectionRange();
   geometry.layout(w);
-  computeGeometry(w, geometry, range, 0, n);
+  computeGeometry(w, geometry, 0, n);
+  auto box = [&](int i) { return geometry.boxOf(w, i, range); };
   walls.clear();
   for (int i = 0; i < p.first_mobile; ++i) walls.push_back(i);
 
@@ -224,9 +225,9 @@ void GraphStepper::Impl::rebuild(int threads) {
   // The box, if walls bound the scene: particles must stay inside its x-range and above its floor.
   has_box = !walls.empty();
   if (has_box) {
-    box_limits = geometry.boxes[0];
+    box_limits = box(0);
     for (int i : walls) {
-      const Aabb& b = geometry.boxes[i];
+      const Aabb b = box(i);
       box_limits = Aabb{std::min(box_limits.x0, b.x0), std::min(box_limits.y0, b.y0),
                         std::max(box_limits.x1, b.x1), std::max(box_limits.y1, b.y1)};
     }
@@ -234,9 +235,9 @@ void GraphStepper::Impl::rebuild(int threads) {
   // The domain covers the mobile particles with room to move; the walls are clipped to it.
   Aabb m{0, 0, 1, 1};
   if (p.mobileCount() > 0) {
-    m = geometry.boxes[p.first_mobile];
+    m = box(p.first_mobile);
     for (int i = p.first_mobile + 1; i < n; ++i) {
-      const Aabb& b = geometry.boxes[i];
+      const Aabb b = box(i);
       m = Aabb{std::min(m.x0, b.x0), std::min(m.y0, b.y0), std::max(m.x1, b.x1), std::max(m.y1, b.y1)};
     }
   }
@@ -249,20 +250,23 @@ void GraphStepper::Impl::rebuild(int threads) {
   }
   std::vector<double> box_y0;
   box_y0.reserve(p.mobileCount());
-  for (int i = p.first_mobile; i < n; ++i) box_y0.push_back(grow(geometry.boxes[i]).y0);
+  for (int i = p.first_mobile; i < n; ++i) box_y0.push_back(grow(box(i)).y0);
   layout = BandLayout::make(domain, cell, band_reach, std::max(1, opt.bands_per_thread * threads), box_y0);
 
   bands.assign(layout.bandCount(), Band{});
-  band_of.assign(n, -1);
-  slot_of.assign(n, -1);
+  if (oneBand()) {  // only the incidence lists of several bands look particles up
+    std::vector<std::int32_t>().swap(band_of);
+    std::vector<std::int32_t>().swap(slot_of);
+  } else {
+    band_of.assign(n, -1);
+    slot_of.assign(n, -1);
+  }
   for (int b = 0; b < layout.bandCount(); ++b) {
     bands[b].row0 = layout.row0(b);
     bands[b].row1 = layout.row1(b);
   }
   for (int i = p.first_mobile; i < n; ++i) {
-    const int b = layout.bandOfY(grow(geometry.boxes[i]).y0);
-    band_of[i] = b;
-    bands[b].owned.push_back(i);
+    bands[layout.bandOfY(grow(box(i)).y0)].owned.push_back(i);
   }
   sizeSkinBuffers();
   importSprings();
@@ -283,21 +287,22 @@ bool GraphStepper::Impl::appendParticles() {
     if (p.isFixed(i) || 2.0 * w.shapes[p.shape[i]].boundingRadius() + w.params.detectionRange() > max_box_height)
       return false;
   geometry.layout(w);
-  computeGeometry(w, geometry, w.params.detectionRange(), n_old, n);
+  computeGeometry(w, geometry, n_old, n);
+  const double range = w.params.detectionRange();
   for (int i = n_old; i < n; ++i) {
-    const Aabb& b = geometry.boxes[i];
+    const Aabb b = geometry.boxOf(w, i, range);
     if (b.y0 < domain.y0 || b.y1 > domain.y1 || b.x0 < domain.x0 || b.x1 > domain.x1) return false;
   }
-  band_of.resize(n, -1);
-  slot_of.resize(n, -1);
+  if (!oneBand()) {
+    band_of.resize(n, -1);
+    slot_of.resize(n, -1);
+  }
   if (springs_from_merged) {  // otherwise the next step that reads them indexes them anew
     spring_begin.resize(n, 0);
     spring_count.resize(n, 0);
   }
   for (int i = n_old; i < n; ++i) {
-    const int b = layout.bandOfY(grow(geometry.boxes[i]).y0);
-    band_of[i] = b;
-    bands[b].owned.push_back(i);  // the newest index: the list stays ascending
+    bands[layout.bandOfY(grow(geometry.boxOf(w, i, range)).y0)].owned.push_back(i);  // the newest index: the list stays ascending
   }
   sizeSkinBuffers();
   laid_out_for = n;
@@ -309,7 +314,8 @@ void GraphStepper::Impl::sizeSkinBuffers() {
   const ParticleStore& p = w.particles;
   const int n = p.size();
   next_band.resize(n, -1);
-  for (int i = p.first_mobile; i < n; ++i) next_band[i] = band_of[i];
+  for (int b = 0; b < static_cast<int>(bands.size()); ++b)
+    for (const std::int32_t i : bands[b].owned) next_band[i] = b;
   ref_x.resize(n, 0.0);
   ref_y.resize(n, 0.0);
   ref_th.resize(n, 0.0);
@@ -432,8 +438,7 @@ void GraphStepper::Impl::predict(int b) {
     });
     for (std::size_t s = s0; s < s1; ++s) {
       const std::int32_t i = band.owned[s];
-      computeGeometryOf(w, geometry, range, i);
-      const Aabb& box = geometry.boxes[i];
+      const Aabb box = computeGeometryOf(w, geometry, range, i);
       const double cx = p.x[0][i], cy = p.y[0][i];
       // How far any vertex can have moved in x or y since the pairs were found.
       const double move = std::max(std::abs(cx - ref_x[i]), std::abs(cy - ref_y[i])) +
@@ -485,8 +490,10 @@ void GraphStepper::Impl::bin(int b) {
   const ParticleStore& p = w.particles;
   for (std::size_t s = 0; s < band.owned_next.size(); ++s) {
     const std::int32_t i = band.owned_next[s];
-    slot_of[i] = static_cast<int>(s);
-    band_of[i] = b;
+    if (!oneBand()) {
+      slot_of[i] = static_cast<int>(s);
+      band_of[i] = b;
+    }
     ref_x[i] = p.x[0][i];
     ref_y[i] = p.y[0][i];
     ref_th[i] = p.th[0][i];
@@ -510,7 +517,9 @@ void GraphStepper::Impl::broadphase(int b) {
   // Rod pairs too far apart to touch before the next finding are left out as they are found
   // (dropSeparatedRodPairs' test), so the list holds only what the narrowphase will test.
   const double margin = w.params.detectionRange() + std::sqrt(2.0) * skin;
-  band.finder.findPairsIf(layout.grid, band.row0, band.row1, geometry.boxes, 0.5 * skin, band.members.data(),
+  const double range = w.params.detectionRange();
+  auto box = [&](int i) { return geometry.boxOf(w, i, range); };
+  band.finder.findPairsIf(layout.grid, band.row0, band.row1, box, 0.5 * skin, band.members.data(),
                           band.members.size(), w.particles.id.data(), w.particles.first_mobile, band.pairs,
                           [&](std::uint64_t pair) { return !rodPairSeparated(w, geometry, pair, margin); });
 }
@@ -825,8 +834,7 @@ std::vector<std::pair<std::string, std::size_t>> GraphStepper::memoryParts() con
   std::size_t particles = bytes(p.id) + bytes(p.shape) + bytes(p.inv_mass) + bytes(p.inv_inertia) +
                           bytes(p.mass) + bytes(p.fx) + bytes(p.fy) + bytes(p.tau) + bytes(p.contact_count);
   for (int k = 0; k < kGearOrder; ++k) particles += bytes(p.x[k]) + bytes(p.y[k]) + bytes(p.th[k]);
-  const std::size_t geometry = bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy) +
-                               bytes(m.geometry.boxes);
+  const std::size_t geometry = bytes(m.geometry.offset) + bytes(m.geometry.vx) + bytes(m.geometry.vy);
   const std::size_t skin = bytes(m.next_band) + bytes(m.ref_x) + bytes(m.ref_y) + bytes(m.ref_th);
   std::size_t ownership = bytes(m.band_of) + bytes(m.slot_of);
   std::size_t springs = bytes(m.spring_begin) + bytes(m.spring_count) + bytes(m.owned_springs);

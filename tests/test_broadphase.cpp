@@ -88,9 +88,12 @@ TEST_CASE("rod pairs dropped across a core line cannot touch before the skin fin
   const double skin = 0.3;  // w: a large skin makes the moves below large
   WorldGeometry g;
   g.layout(w);
-  computeGeometry(w, g, 0.0, 0, p.size());
-  std::vector<Aabb> grown(g.boxes);
-  for (Aabb& b : grown) b = Aabb{b.x0 - skin / 2, b.y0 - skin / 2, b.x1 + skin / 2, b.y1 + skin / 2};
+  computeGeometry(w, g, 0, p.size());
+  std::vector<Aabb> grown;
+  for (int i = 0; i < p.size(); ++i) {
+    const Aabb b = g.boxOf(w, i, 0.0);
+    grown.push_back(Aabb{b.x0 - skin / 2, b.y0 - skin / 2, b.x1 + skin / 2, b.y1 + skin / 2});
+  }
   std::vector<std::uint64_t> pairs = bruteForce(grown, p.id, p.first_mobile);
   const std::vector<std::uint64_t> all = pairs;
   dropSeparatedRodPairs(w, g, pairs, std::sqrt(2.0) * skin);
@@ -116,7 +119,7 @@ TEST_CASE("rod pairs dropped across a core line cannot touch before the skin fin
     }
     WorldGeometry gm;
     gm.layout(moved);
-    computeGeometry(moved, gm, 0.0, 0, p.size());
+    computeGeometry(moved, gm, 0, p.size());
     for (const std::uint64_t pair : all) {
       const int a = static_cast<int>(pair >> 32), b = static_cast<int>(static_cast<std::uint32_t>(pair));
       int hits = 0;
@@ -129,4 +132,33 @@ TEST_CASE("rod pairs dropped across a core line cannot touch before the skin fin
     }
   }
   CHECK(touching > 20 * 100);  // the moves make many contacts, so the check above has teeth
+}
+
+TEST_CASE("a box computed from the stored vertices is bit for bit the one the geometry pass gave",
+          "[broadphase][geometry]") {
+  // Rods of two lengths and a triangle (the general path), at random poses.
+  World w;
+  w.addShape(makeRod(3));
+  w.addShape(makeRod(10, 0.5));
+  w.addShape(makeSpheropolygon({Vec2(0, 0), Vec2(2, 0.3), Vec2(0.4, 1.7)}, 0.25));
+  Random rng(5);
+  for (int i = 0; i < 300; ++i) {
+    w.addParticle(static_cast<std::uint32_t>(i % 3), Vec2(rng.uniform(-50, 50), rng.uniform(0, 80)), rng.uniform(-7, 7));
+  }
+  WorldGeometry g;
+  g.layout(w);
+  const double margin = 0.137;
+  int differ = 0;
+  for (int i = 0; i < w.particles.size(); ++i) {
+    const Aabb a = computeGeometryOf(w, g, margin, i);
+    const Aabb b = g.boxOf(w, i, margin);
+    differ += (a.x0 == b.x0 && a.y0 == b.y0 && a.x1 == b.x1 && a.y1 == b.y1) ? 0 : 1;
+    // and it holds the particle: every vertex inside, radius + margin / 2 away from each side
+    const WorldShape s = g.shapeOf(w, i);
+    for (int k = 0; k < s.vertex_count; ++k) {
+      CHECK(s.vx[k] - b.x0 >= s.radius + 0.5 * margin - 1e-12);
+      CHECK(b.y1 - s.vy[k] >= s.radius + 0.5 * margin - 1e-12);
+    }
+  }
+  CHECK(differ == 0);
 }
