@@ -113,7 +113,8 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
       // As below, the boxes from the vertices (boxOf's arithmetic).
       const Aabb box_a = WorldGeometry::rodBox(vx[2 * a], vy[2 * a], vx[2 * a + 1], vy[2 * a + 1], ia.radius + half_range);
       const Aabb box_b = WorldGeometry::rodBox(vx[2 * b], vy[2 * b], vx[2 * b + 1], vy[2 * b + 1], ib.radius + half_range);
-      if (!box_a.overlaps(box_b)) continue;
+      // Branch-free: one well-predicted branch instead of four.
+      if (!((box_a.x0 <= box_b.x1) & (box_b.x0 <= box_a.x1) & (box_a.y0 <= box_b.y1) & (box_b.y0 <= box_a.y1))) continue;
       const WorldShape sa{g.vx.data() + 2 * a, g.vy.data() + 2 * a, 2, 1, ia.radius, ia.inv_edge2};
       const WorldShape sb{g.vx.data() + 2 * b, g.vy.data() + 2 * b, 2, 1, ib.radius, ib.inv_edge2};
       if (forEachRodRodContact(sa, sb, range, emitFor(id_a, id_b, a, b))) ++stats.core_crossings;
