@@ -62,7 +62,8 @@ class DepositionLoop {
   LoopOutcome unstable(const std::string& why);
   // The steps after which the loop passes the contacts to its observers, which store their
   // forces (series rows, checkpoints, the step limit, every 256th step for the checkpoints by
-  // time and the interruptions): the stepper keeps the contact forces of those steps only.
+  // time; an interruption asks for one more step): the stepper keeps the contact forces of those
+  // steps only.
   bool contactsWantedAfter(std::uint64_t step) const;
 
   Settings s_;
