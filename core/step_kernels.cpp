@@ -209,21 +209,8 @@ void carrySprings(const std::vector<Contact>& previous, Contact* next, std::size
 }
 
 void gatherForces(ParticleStore& p, const Contact* contacts, std::size_t count) {
-  std::fill(p.fx.begin(), p.fx.end(), 0.0);
-  std::fill(p.fy.begin(), p.fy.end(), 0.0);
-  std::fill(p.tau.begin(), p.tau.end(), 0.0);
-  std::fill(p.contact_count.begin(), p.contact_count.end(), 0);
-  for (std::size_t k = 0; k < count; ++k) {
-    const Contact& c = contacts[k];
-    if (p.contact_count[c.a] < 65535) ++p.contact_count[c.a];
-    if (p.contact_count[c.b] < 65535) ++p.contact_count[c.b];
-    p.fx[c.a] += c.fx;
-    p.fy[c.a] += c.fy;
-    p.tau[c.a] += c.tau_a;
-    p.fx[c.b] -= c.fx;
-    p.fy[c.b] -= c.fy;
-    p.tau[c.b] += c.tau_b;
-  }
+  clearForceSums(p);
+  for (std::size_t k = 0; k < count; ++k) addContactForce(p, contacts[k].a, contacts[k].b, contacts[k]);
 }
 
 }  // namespace rods

@@ -191,6 +191,25 @@ inline void applyCohesion(const World& w, Contact* contacts, std::size_t begin, 
 // Sums contact forces into the particles' accumulators in contact-key order (deterministic).
 void gatherForces(ParticleStore& p, const Contact* contacts, std::size_t count);
 
+// The scatter that gatherForces and forceAndGather share: zero the accumulators, then add each
+// contact's force to a and its opposite to b, in list order.
+inline void clearForceSums(ParticleStore& p) {
+  std::fill(p.fx.begin(), p.fx.end(), 0.0);
+  std::fill(p.fy.begin(), p.fy.end(), 0.0);
+  std::fill(p.tau.begin(), p.tau.end(), 0.0);
+  std::fill(p.contact_count.begin(), p.contact_count.end(), 0);
+}
+inline void addContactForce(ParticleStore& p, int a, int b, const ContactForce& f) {
+  if (p.contact_count[a] < 65535) ++p.contact_count[a];
+  if (p.contact_count[b] < 65535) ++p.contact_count[b];
+  p.fx[a] += f.fx;
+  p.fy[a] += f.fy;
+  p.tau[a] += f.tau_a;
+  p.fx[b] -= f.fx;
+  p.fy[b] -= f.fy;
+  p.tau[b] += f.tau_b;
+}
+
 // One pass for a whole key-ordered contact list (the one-band graph step): each contact's law,
 // then its cohesion (kCohesion), then its sum into the particles, with the operations of
 // evaluateForces, applyCohesion and gatherForces in their order, so the particles' forces are
@@ -202,10 +221,7 @@ void forceAndGather(World& w, const Law& law, ContactState* contacts, std::size_
   const double dt = w.params.dt;
   const double inv_dt = 1.0 / dt;
   const laws::ConstantCohesion cohesion{w.params.cohesion_force, w.params.cohesion_range, dt};
-  std::fill(p.fx.begin(), p.fx.end(), 0.0);
-  std::fill(p.fy.begin(), p.fy.end(), 0.0);
-  std::fill(p.tau.begin(), p.tau.end(), 0.0);
-  std::fill(p.contact_count.begin(), p.contact_count.end(), 0);
+  clearForceSums(p);
   for (std::size_t k = 0; k < count; ++k) {
     ContactState& c = contacts[k];
     const int a = c.a, b = c.b;
@@ -215,14 +231,7 @@ void forceAndGather(World& w, const Law& law, ContactState* contacts, std::size_
     law.apply(c, f, ma, mb, m_eff, dt);
     if constexpr (kCohesion) laws::addCohesion(c, f, cohesion, ma, mb);
     if (kept) kept[k] = f;
-    if (p.contact_count[a] < 65535) ++p.contact_count[a];
-    if (p.contact_count[b] < 65535) ++p.contact_count[b];
-    p.fx[a] += f.fx;
-    p.fy[a] += f.fy;
-    p.tau[a] += f.tau_a;
-    p.fx[b] -= f.fx;
-    p.fy[b] -= f.fy;
-    p.tau[b] += f.tau_b;
+    addContactForce(p, a, b, f);
   }
 }
 
