@@ -77,11 +77,16 @@ inline bool coresSeparated(const Vec2& a0, const Vec2& ea, double len_a, const V
 
 // Vertex-edge offsets of two vertices against one edge, as vertexEdge computes them: for
 // vertex k (vx[k], vy[k]), the vector (dx[k], dy[k]) to the closest point of the edge from
-// (qx[0], qy[0]) to (qx[1], qy[1]), its squared length d2[k], and side[k] = cross(e, v - q0),
-// the vertex's side of the edge's line (as segmentsCross computes it).
+// (qx[0], qy[0]) to (qx[1], qy[1]), its squared length d2[k], and the signs of
+// side_k = cross(e, v - q0), the vertex's side of the edge's line (as segmentsCross computes it),
+// as bits: bit k when side_k > 0, bit 2 + k when side_k < 0 (neither for 0 or NaN).
 struct TwoOffsets {
-  double dx[2], dy[2], d2[2], side[2];
+  double dx[2], dy[2], d2[2];
+  unsigned side_signs;
 };
+// True when the two vertices lie strictly on opposite sides of the edge's line (segmentsCross's
+// test on the side products): side_signs 0b1001 (+, -) or 0b0110 (-, +).
+inline bool straddlesEdge(unsigned side_signs) { return (0x240u >> side_signs) & 1u; }
 inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const double* qx, const double* qy,
                                  double inv_e2, TwoOffsets& o) {
 #if defined(__SSE2__)
@@ -92,7 +97,9 @@ inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const doubl
   const __m128d EX = _mm_set1_pd(qx[1] - qx[0]), EY = _mm_set1_pd(qy[1] - qy[0]);
   const __m128d RX = _mm_sub_pd(VX, X0), RY = _mm_sub_pd(VY, Y0);
   const __m128d along = _mm_add_pd(_mm_mul_pd(RX, EX), _mm_mul_pd(RY, EY));
-  _mm_storeu_pd(o.side, _mm_sub_pd(_mm_mul_pd(EX, RY), _mm_mul_pd(EY, RX)));
+  const __m128d side = _mm_sub_pd(_mm_mul_pd(EX, RY), _mm_mul_pd(EY, RX));
+  o.side_signs = static_cast<unsigned>(_mm_movemask_pd(_mm_cmpgt_pd(side, _mm_setzero_pd())) |
+                                       (_mm_movemask_pd(_mm_cmplt_pd(side, _mm_setzero_pd())) << 2));
   __m128d t = _mm_mul_pd(along, _mm_set1_pd(inv_e2));
   t = _mm_min_pd(_mm_set1_pd(1.0), _mm_max_pd(_mm_setzero_pd(), t));
   const __m128d DX = _mm_sub_pd(_mm_add_pd(X0, _mm_mul_pd(t, EX)), VX);
@@ -102,13 +109,16 @@ inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const doubl
   _mm_storeu_pd(o.d2, _mm_add_pd(_mm_mul_pd(DX, DX), _mm_mul_pd(DY, DY)));
 #else
   const double ex = qx[1] - qx[0], ey = qy[1] - qy[0];
+  double side[2];
   for (int k = 0; k < 2; ++k) {
     const double t = std::clamp(((vx[k] - qx[0]) * ex + (vy[k] - qy[0]) * ey) * inv_e2, 0.0, 1.0);
     o.dx[k] = (qx[0] + t * ex) - vx[k];
     o.dy[k] = (qy[0] + t * ey) - vy[k];
     o.d2[k] = o.dx[k] * o.dx[k] + o.dy[k] * o.dy[k];
-    o.side[k] = ex * (vy[k] - qy[0]) - ey * (vx[k] - qx[0]);
+    side[k] = ex * (vy[k] - qy[0]) - ey * (vx[k] - qx[0]);
   }
+  o.side_signs = (side[0] > 0 ? 1u : 0u) | (side[1] > 0 ? 2u : 0u) | (side[0] < 0 ? 4u : 0u) |
+                 (side[1] < 0 ? 8u : 0u);
 #endif
 }
 
@@ -128,10 +138,7 @@ template <class Emit>
   // !(d2 > reach2), as vertexEdge tests it.
   const unsigned hits = (!(on_b.d2[0] > reach2) ? 1u : 0u) | (!(on_b.d2[1] > reach2) ? 2u : 0u) |
                         (!(on_a.d2[0] > reach2) ? 4u : 0u) | (!(on_a.d2[1] > reach2) ? 8u : 0u);
-  auto straddles = [](const double* side) {  // segmentsCross's test, without its branches
-    return ((side[0] > 0) & (side[1] < 0)) | ((side[0] < 0) & (side[1] > 0));
-  };
-  const bool cross = straddles(on_a.side) & straddles(on_b.side);
+  const bool cross = straddlesEdge(on_a.side_signs) & straddlesEdge(on_b.side_signs);
   if (hits == 0) return cross;
   const double r_sum = ra + rb;
   VertexEdgeHit hit;

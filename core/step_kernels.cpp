@@ -101,20 +101,15 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
   if (g.rods_only) {  // nearly every scene: rods in a box of rod-shaped walls
     const std::uint32_t* shape = w.particles.shape.data();
     const WorldGeometry::ShapeInfo* info = g.shape_info.data();
-    const double* vx = g.vx.data();
-    const double* vy = g.vy.data();
-    const double half_range = 0.5 * range;
+    // No box test first: the kept pairs passed the core-separation test when found, so nearly all
+    // of their boxes overlap (11,468 of 11,874 per step on the d = 5 bed), and the four distances
+    // reject the others for about what the two boxes cost every pair.
     for (std::size_t k = begin; k < end; ++k) {
       const std::uint32_t id_a = static_cast<std::uint32_t>(pairs[k] >> 32);
       const std::uint32_t id_b = static_cast<std::uint32_t>(pairs[k]);
       const int a = static_cast<int>(id_a), b = static_cast<int>(id_b);  // ids are indices
       const WorldGeometry::ShapeInfo& ia = info[shape[a]];
       const WorldGeometry::ShapeInfo& ib = info[shape[b]];
-      // As below, the boxes from the vertices (boxOf's arithmetic).
-      const Aabb box_a = WorldGeometry::rodBox(vx[2 * a], vy[2 * a], vx[2 * a + 1], vy[2 * a + 1], ia.radius + half_range);
-      const Aabb box_b = WorldGeometry::rodBox(vx[2 * b], vy[2 * b], vx[2 * b + 1], vy[2 * b + 1], ib.radius + half_range);
-      // Branch-free: one well-predicted branch instead of four.
-      if (!((box_a.x0 <= box_b.x1) & (box_b.x0 <= box_a.x1) & (box_a.y0 <= box_b.y1) & (box_b.y0 <= box_a.y1))) continue;
       const WorldShape sa{g.vx.data() + 2 * a, g.vy.data() + 2 * a, 2, 1, ia.radius, ia.inv_edge2};
       const WorldShape sb{g.vx.data() + 2 * b, g.vy.data() + 2 * b, 2, 1, ib.radius, ib.inv_edge2};
       if (forEachRodRodContact(sa, sb, range, emitFor(id_a, id_b, a, b))) ++stats.core_crossings;
