@@ -79,16 +79,17 @@ inline bool coresSeparated(const Vec2& a0, const Vec2& ea, double len_a, const V
 // vertex k (vx[k], vy[k]), the vector (dx[k], dy[k]) to the closest point of the edge from
 // (qx[0], qy[0]) to (qx[1], qy[1]), its squared length d2[k], and the signs of
 // side_k = cross(e, v - q0), the vertex's side of the edge's line (as segmentsCross computes it),
-// as bits: bit k when side_k > 0, bit 2 + k when side_k < 0 (neither for 0 or NaN).
+// as bits: bit k when side_k > 0, bit 2 + k when side_k < 0 (neither for 0 or NaN); and `near`,
+// bit k when !(d2[k] > reach2), vertexEdge's in-range test (so a NaN distance is near, as there).
 struct TwoOffsets {
   double dx[2], dy[2], d2[2];
-  unsigned side_signs;
+  unsigned side_signs, near;
 };
 // True when the two vertices lie strictly on opposite sides of the edge's line (segmentsCross's
 // test on the side products): side_signs 0b1001 (+, -) or 0b0110 (-, +).
 inline bool straddlesEdge(unsigned side_signs) { return (0x240u >> side_signs) & 1u; }
 inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const double* qx, const double* qy,
-                                 double inv_e2, TwoOffsets& o) {
+                                 double inv_e2, double reach2, TwoOffsets& o) {
 #if defined(__SSE2__)
   // Both vertices at once in the two lanes: the same IEEE operations in the same order, and
   // max/min with clamp's operand order (so a NaN passes through as it does in std::clamp).
@@ -106,7 +107,9 @@ inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const doubl
   const __m128d DY = _mm_sub_pd(_mm_add_pd(Y0, _mm_mul_pd(t, EY)), VY);
   _mm_storeu_pd(o.dx, DX);
   _mm_storeu_pd(o.dy, DY);
-  _mm_storeu_pd(o.d2, _mm_add_pd(_mm_mul_pd(DX, DX), _mm_mul_pd(DY, DY)));
+  const __m128d D2 = _mm_add_pd(_mm_mul_pd(DX, DX), _mm_mul_pd(DY, DY));
+  _mm_storeu_pd(o.d2, D2);
+  o.near = static_cast<unsigned>(_mm_movemask_pd(_mm_cmpngt_pd(D2, _mm_set1_pd(reach2))));
 #else
   const double ex = qx[1] - qx[0], ey = qy[1] - qy[0];
   double side[2];
@@ -119,6 +122,7 @@ inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const doubl
   }
   o.side_signs = (side[0] > 0 ? 1u : 0u) | (side[1] > 0 ? 2u : 0u) | (side[0] < 0 ? 4u : 0u) |
                  (side[1] < 0 ? 8u : 0u);
+  o.near = (!(o.d2[0] > reach2) ? 1u : 0u) | (!(o.d2[1] > reach2) ? 2u : 0u);
 #endif
 }
 
@@ -129,15 +133,13 @@ inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const doubl
 template <class Emit>
 [[gnu::always_inline]] inline bool forEachRodRodContact(const WorldShape& a, const WorldShape& b, double range,
                                                         Emit&& emit) {
-  TwoOffsets on_b, on_a;  // a's vertices against b's edge; b's vertices against a's edge
-  twoVertexEdgeOffsets(a.vx, a.vy, b.vx, b.vy, b.inv_edge2, on_b);
-  twoVertexEdgeOffsets(b.vx, b.vy, a.vx, a.vy, a.inv_edge2, on_a);
   const double ra = a.radius, rb = b.radius;
   const double reach = ra + rb + range;  // r_v + r_e + range for either owner (a sum commutes)
   const double reach2 = reach * reach;
-  // !(d2 > reach2), as vertexEdge tests it.
-  const unsigned hits = (!(on_b.d2[0] > reach2) ? 1u : 0u) | (!(on_b.d2[1] > reach2) ? 2u : 0u) |
-                        (!(on_a.d2[0] > reach2) ? 4u : 0u) | (!(on_a.d2[1] > reach2) ? 8u : 0u);
+  TwoOffsets on_b, on_a;  // a's vertices against b's edge; b's vertices against a's edge
+  twoVertexEdgeOffsets(a.vx, a.vy, b.vx, b.vy, b.inv_edge2, reach2, on_b);
+  twoVertexEdgeOffsets(b.vx, b.vy, a.vx, a.vy, a.inv_edge2, reach2, on_a);
+  const unsigned hits = on_b.near | (on_a.near << 2);
   const bool cross = straddlesEdge(on_a.side_signs) & straddlesEdge(on_b.side_signs);
   if (hits == 0) return cross;
   const double r_sum = ra + rb;
