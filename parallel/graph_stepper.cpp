@@ -407,6 +407,10 @@ namespace {
 // range forms then work on contiguous memory (a band's particles are mostly consecutive).
 template <class F>
 void forEachIndexRun(const std::vector<std::int32_t>& sorted, std::size_t s0, std::size_t s1, F&& f) {
+  if (s1 > s0 && std::size_t(sorted[s1 - 1] - sorted[s0]) == s1 - 1 - s0) {
+    f(sorted[s0], sorted[s1 - 1] + 1);  // ascending without gaps: one run (one band's usual case)
+    return;
+  }
   std::size_t s = s0;
   while (s < s1) {
     std::size_t e = s + 1;
@@ -427,6 +431,7 @@ void GraphStepper::Impl::predict(int b) {
   band.bad_particle = -1;
   band.left_domain = false;
   double max_move = 0.0;
+  const bool one_band = oneBand();
   // In chunks that stay in cache between the integrator's pass and the per-particle pass.
   constexpr std::size_t kChunk = 256;
   for (std::size_t s0 = 0; s0 < band.owned.size(); s0 += kChunk) {
@@ -455,6 +460,7 @@ void GraphStepper::Impl::predict(int b) {
       }
       // Outside the domain the cells clamp (still correct) but the bands lose their balance.
       band.left_domain |= !in_domain;
+      if (one_band) continue;  // next_band is 0 for every particle, set when the band was made
       const int nb = layout.bandOfY(grow(box).y0);
       next_band[i] = nb;
       if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
