@@ -88,8 +88,11 @@ namespace {
 // contact in key order.
 template <class Store>
 void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
-                           std::size_t begin, std::size_t end, double range, NarrowphaseStats& stats,
+                           std::size_t begin, std::size_t end, double range, NarrowphaseStats& out_stats,
                            Store&& store) {
+  // A local copy, written back at the end: the store's writes could alias out_stats, so updating
+  // it in place would cost a load and a store per contact.
+  NarrowphaseStats stats = out_stats;
   const double in_range = w.params.contactRange();
   auto emitFor = [&](std::uint32_t id_a, std::uint32_t id_b, int a, int b) {
     return [&, id_a, id_b, a, b](int owner, int vertex, int edge, const VertexEdgeHit& h) {
@@ -114,6 +117,7 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
       const WorldShape sb{g.vx.data() + 2 * b, g.vy.data() + 2 * b, 2, 1, ib.radius, ib.inv_edge2};
       if (forEachRodRodContact(sa, sb, range, emitFor(id_a, id_b, a, b))) ++stats.core_crossings;
     }
+    out_stats = stats;
     return;
   }
   for (std::size_t k = begin; k < end; ++k) {
@@ -135,6 +139,7 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
                       Vec2(sb.vx[1], sb.vy[1])))
       ++stats.core_crossings;
   }
+  out_stats = stats;
 }
 
 // The geometry of a feature contact; hit.normal points from the vertex to its edge, the contact
