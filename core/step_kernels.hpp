@@ -97,8 +97,10 @@ struct NarrowphaseStats {
   double max_overlap = 0.0;
 };
 
-// Appends the feature contacts of pairs [begin, end) (id pairs, sorted) in key order; pairs whose
-// boxes (boxOf with margin `range`) do not overlap are skipped (a kept pair list may hold them).
+// Appends the feature contacts of pairs [begin, end) (id pairs, sorted) in key order. A kept pair
+// list may hold pairs now out of reach: they give no contacts (rod-rod pairs by their four
+// distances; pairs of other shapes are skipped first when their boxes, boxOf with margin `range`,
+// do not overlap).
 void narrowphase(const World& w, const WorldGeometry& g, const std::uint64_t* pairs,
                  std::size_t begin, std::size_t end, double range, std::vector<Contact>& out,
                  NarrowphaseStats& stats);
