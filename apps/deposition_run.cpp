@@ -110,6 +110,7 @@ RunUnstable unstable(const LoopOutcome& end, const CheckpointKeeper& checkpoints
 // The deposition loop, from a fresh start or a checkpoint, with its run file, checkpoints and
 // progress lines.
 DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& opt, bool fresh) {
+  out.setFlushHook(opt.run_file_flush_hook);
   GraphOptions go;
   go.threads = opt.threads >= 0 ? opt.threads : s.spec.threads;
   go.analysis = s.spec.output.in_situ;  // the analysis node exists only when asked for

@@ -23,6 +23,7 @@ struct DepositionOptions {
   bool allow_unsafe_dt = false;  // run even if integration.dt exceeds the safe time step
   bool overwrite = false;    // deposit: delete a run the output folder holds (else refuse)
   CheckpointHooks checkpoint_hooks;  // tests only (apps/test_hooks.hpp)
+  std::function<void()> run_file_flush_hook;  // tests only (RunFile::setFlushHook)
 };
 
 // A run stopped by a guard (non-finite state, too deep an overlap, energy rising without input);

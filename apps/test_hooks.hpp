@@ -5,10 +5,16 @@
 // injects hooks directly (io/checkpoint.hpp, CheckpointHooks). Production runs never set these:
 //   RODS_CHECKPOINT_STALL_SECONDS=S  hold each checkpoint file open, half-written, for S seconds
 //                                    (so that a kill lands mid-write)
+//   RODS_RUN_FILE_STALL_SECONDS=S    hold each run file flush for S seconds after its data are
+//                                    written and before HDF5 writes its index of them, saying
+//                                    "rods: test hook: run file flush held" on stderr first
+#include <functional>
+
 #include "checkpoint.hpp"
 
 namespace rods {
 
 CheckpointHooks checkpointHooksFromEnvironment();
+std::function<void()> runFileFlushHookFromEnvironment();
 
 }  // namespace rods

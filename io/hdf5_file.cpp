@@ -52,8 +52,16 @@ const LibrarySetup library_setup;
 
 File::File(const std::string& path, Mode mode) : path_(path) {
   hid_t id = -1;
-  if (mode == Create) id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  else id = H5Fopen(path.c_str(), mode == ReadWrite ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (mode == Create) {
+    // Space freed in the file (a series chunk rewritten larger) is never reused: a process
+    // killed while writing leaves the last flushed state's data where its index points, instead
+    // of overwritten by the next snapshot (the old chunk's bytes), so a killed run's file stays
+    // readable up to its last flush. The cost is the freed space: a few kB per flush.
+    Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    if (fcpl.get() < 0 || H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, 0, 1) < 0)
+      fail("cannot set the file space strategy of", "");
+    id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT);
+  } else id = H5Fopen(path.c_str(), mode == ReadWrite ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) fail(mode == Create ? "cannot create" : "cannot open (missing or not HDF5)", "");
   file_ = Handle(id, H5Fclose);
 }

@@ -337,6 +337,7 @@ void RunFile::markUnstable(const std::string& diagnostic) {
 
 void RunFile::flush() {
   writePendingSeries();
+  if (flush_hook_) flush_hook_();
   file_.flush();
 }
 

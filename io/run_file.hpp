@@ -85,6 +85,9 @@ class RunFile {
   // feed_rate_requested and feed_rate_achieved of /final.
   void setFeedRate(double requested, double achieved);
   void flush();
+  // Tests only: runs inside every flush, after the buffered rows and snapshots are written and
+  // before HDF5 writes its index of them (a kill there is the worst moment for the file).
+  void setFlushHook(std::function<void()> hook) { flush_hook_ = std::move(hook); }
   // Writes what is buffered and closes the file, checking every step; throws naming the problem.
   void close();
   // Records why a guard stopped the run (root attribute `unstable`) and flushes.
@@ -116,6 +119,7 @@ class RunFile {
   bool in_situ_ = false;            // the in-situ series columns exist
   std::size_t series_rows_ = 0;     // rows in the file
   std::vector<SeriesRow> pending_;  // rows not written yet
+  std::function<void()> flush_hook_;
 };
 
 }  // namespace rods

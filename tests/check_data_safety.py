@@ -4,7 +4,8 @@ complete); deposit refuses to replace a run; resume of a finished run changes no
 and SIGINT during analyze leave the previous analysis; a full disk (a file size limit, which makes
 write(2) fail as a full disk does; and a real small tmpfs where mounting is allowed) during
 deposit, resume and analyze leaves the run file and the last checkpoint intact, exits non-zero
-without a crash, and the run resumes to the bit-identical state of an uninterrupted one; and the
+without a crash, and the run resumes to the bit-identical state of an uninterrupted one; kill -9 inside a run file
+flush leaves every dataset readable and the resume loses nothing; and the
 messages for bad input, by text and exit code.
 
 Usage: check_data_safety.py RODS SCENE WORKDIR"""
@@ -250,6 +251,46 @@ p = run(["resume", d, "--threads", "1", "--quiet", "--set", "stop.max_steps=1010
 assert "kept as " + os.path.join(d, "run.h5.damaged.2") in p.stderr, p.stderr
 assert md5(os.path.join(d, "run.h5.damaged")) == first, "an earlier damaged file was replaced"
 print("7b. damaged snapshots: kept as run.h5.damaged and .damaged.2, the loss named, the run bit-identical")
+
+# 7c. kill -9 inside a run file flush, after its data are written and before HDF5 writes its
+# index of them (the hook holds the flush there). With HDF5's default file space strategy the
+# bytes of a series chunk just moved were taken by the next column's new chunk, and the index on
+# disk still pointed at them: 13 of 17 such kills left a series unreadable. The run file
+# reuses no freed space, so the last flushed state stays whole and the resume loses nothing.
+def every_dataset_readable(path):
+    bad = []
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset):
+                try:
+                    obj[()]
+                except Exception as e:  # h5py raises OSError or RuntimeError for damaged chunks
+                    bad.append("%s (%s)" % (name, e))
+        f.visititems(visit)
+    return bad
+
+
+HOLD = dict(os.environ, RODS_RUN_FILE_STALL_SECONDS="1.0")
+for flushes in (12, 16):  # the first checkpoint is at step 10000, about the 11th flush
+    d = os.path.join(work, "kill-in-flush-%d" % flushes)
+    p = subprocess.Popen([rods, "deposit", scene, "--out", d, "--threads", "1", "--quiet"] + OUT,
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=HOLD)
+    held = 0
+    for line in p.stderr:
+        held += "rods: test hook: run file flush held" in line
+        if held == flushes:
+            break
+    p.kill()
+    p.wait()
+    assert held == flushes, "the run ended after %d held flushes" % held
+    assert checkpoints(d), "no checkpoint before the kill"
+    bad = every_dataset_readable(os.path.join(d, "run.h5"))
+    assert not bad, "killed in flush %d: unreadable %s" % (flushes, bad)
+    p = run(["resume", d, "--threads", "1", "--quiet"], check=CUT)
+    assert "not recovered" not in p.stderr and "damaged" not in p.stderr, p.stderr
+    assert final_hash(d) == reference
+    same_output(whole, d)
+print("7c. kill -9 inside run file flushes 12 and 16: every dataset readable, resume lost nothing, bit-identical")
 
 # 8. A real full disk: a small tmpfs, where this process may mount one (root, CAP_SYS_ADMIN).
 mnt = tempfile.mkdtemp(dir=work)

@@ -44,6 +44,7 @@ int deposit(const std::optional<std::string>& scene_path, const std::vector<std:
   o.allow_unsafe_dt = allow_unsafe_dt;
   o.overwrite = overwrite;
   o.checkpoint_hooks = rods::checkpointHooksFromEnvironment();
+  o.run_file_flush_hook = rods::runFileFlushHookFromEnvironment();
   std::printf("rods %s: deposit %d rods, d = %g, Bo = %g, mu = %g, dt = %g, feed %s at %g rods/s -> %s\n",
               rods::kRodsVersion, spec.count, spec.aspect_ratio, spec.bond_number, spec.params.mu, spec.params.dt,
               scene.text("feed.mode").c_str(), spec.feed.rate, out.c_str());

@@ -13,6 +13,7 @@ int resume(const std::string& path, const std::vector<std::string>& sets, int th
   o.threads = threads;
   o.quiet = quiet;
   o.checkpoint_hooks = rods::checkpointHooksFromEnvironment();
+  o.run_file_flush_hook = rods::runFileFlushHookFromEnvironment();
   return reportRun(rods::resumeDeposition(path, sets, o), path);
 }
 
