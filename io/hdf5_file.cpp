@@ -53,10 +53,11 @@ const LibrarySetup library_setup;
 File::File(const std::string& path, Mode mode) : path_(path) {
   hid_t id = -1;
   if (mode == Create) {
-    // Space freed in the file (a series chunk rewritten larger) is never reused: a process
-    // killed while writing leaves the last flushed state's data where its index points, instead
-    // of overwritten by the next snapshot (the old chunk's bytes), so a killed run's file stays
-    // readable up to its last flush. The cost is the freed space: a few kB per flush.
+    // Space freed in the file (a series chunk that grew and moved) is never reused. With reuse,
+    // the next column's new chunk took the old chunk's bytes while the index on disk, written
+    // only at the flush, still pointed at them: a kill in between left that column unreadable.
+    // Now a killed run's file stays readable as of its last flush. The cost is the freed space:
+    // at most a chunk (8 kB) per series column per flush.
     Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
     if (fcpl.get() < 0 || H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, 0, 1) < 0)
       fail("cannot set the file space strategy of", "");
