@@ -20,6 +20,32 @@ add_compile_options(-fno-math-errno)
 # No fused multiply-add unless written: the SSE2 paths and their scalar references (and builds
 # with -march=native or on AArch64) then round the same way.
 add_compile_options(-ffp-contract=off)
+# The vector extension the build targets (x86-64 only). AVX2 gives the same bits as SSE2 (the
+# same IEEE operations; no FMA, as above) in 15 % fewer instructions per step (bench/README.md).
+# auto: AVX2 when the building machine has it. A binary built for AVX2 refuses, with a message,
+# to start on a CPU without it (apps/isa_guard.cpp).
+set(RODS_ISA "auto" CACHE STRING "x86-64 vector extension: auto (avx2 if this machine has it), avx2 or baseline (SSE2)")
+set_property(CACHE RODS_ISA PROPERTY STRINGS auto avx2 baseline)
+set(RODS_ISA_USED "baseline")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  if(RODS_ISA STREQUAL "auto")
+    include(CheckCXXSourceRuns)
+    check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }" RODS_HOST_HAS_AVX2)
+    if(RODS_HOST_HAS_AVX2)
+      set(RODS_ISA_USED "avx2")
+    endif()
+  elseif(RODS_ISA STREQUAL "avx2")
+    set(RODS_ISA_USED "avx2")
+  elseif(NOT RODS_ISA STREQUAL "baseline")
+    message(FATAL_ERROR "RODS_ISA = '${RODS_ISA}': use auto, avx2 or baseline")
+  endif()
+elseif(RODS_ISA STREQUAL "avx2")
+  message(FATAL_ERROR "RODS_ISA = avx2 needs an x86-64 target (this is ${CMAKE_SYSTEM_PROCESSOR})")
+endif()
+if(RODS_ISA_USED STREQUAL "avx2")
+  add_compile_options(-mavx2)
+endif()
+message(STATUS "rods: vector extension ${RODS_ISA_USED} (RODS_ISA = ${RODS_ISA})")
 if(RODS_SANITIZE)
   add_compile_options(-fsanitize=${RODS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${RODS_SANITIZE})

@@ -12,3 +12,8 @@ target_compile_definitions(rods_app PRIVATE RODS_SOURCE_DIR="${CMAKE_SOURCE_DIR}
 add_executable(rods rods.cpp commands/deposit.cpp commands/resume.cpp commands/run_report.cpp commands/analyze.cpp
                commands/campaign.cpp commands/bench.cpp commands/info.cpp)
 target_link_libraries(rods PRIVATE rods_app CLI11::CLI11)
+target_sources(rods PRIVATE isa_guard.cpp)
+if(RODS_ISA_USED STREQUAL "avx2")
+  set_source_files_properties(isa_guard.cpp PROPERTIES COMPILE_OPTIONS "-mno-avx"
+                              COMPILE_DEFINITIONS RODS_BUILT_FOR_AVX2)
+endif()
