@@ -7,24 +7,31 @@
 
 namespace rods {
 
+namespace {
+// A hook that sleeps for the seconds the environment variable `name` gives (saying `announce` on
+// stderr first, when given), or none when it is not set.
+std::function<void()> stallFromEnvironment(const char* name, const char* announce) {
+  const char* stall = std::getenv(name);
+  if (!stall) return {};
+  const double seconds = std::atof(stall);
+  return [seconds, announce] {
+    if (announce) {
+      std::fputs(announce, stderr);
+      std::fflush(stderr);
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  };
+}
+}  // namespace
+
 CheckpointHooks checkpointHooksFromEnvironment() {
   CheckpointHooks hooks;
-  if (const char* stall = std::getenv("RODS_CHECKPOINT_STALL_SECONDS")) {
-    const double seconds = std::atof(stall);
-    hooks.before_close = [seconds] { std::this_thread::sleep_for(std::chrono::duration<double>(seconds)); };
-  }
+  hooks.before_close = stallFromEnvironment("RODS_CHECKPOINT_STALL_SECONDS", nullptr);
   return hooks;
 }
 
 std::function<void()> runFileFlushHookFromEnvironment() {
-  const char* stall = std::getenv("RODS_RUN_FILE_STALL_SECONDS");
-  if (!stall) return {};
-  const double seconds = std::atof(stall);
-  return [seconds] {
-    std::fputs("rods: test hook: run file flush held\n", stderr);
-    std::fflush(stderr);
-    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  };
+  return stallFromEnvironment("RODS_RUN_FILE_STALL_SECONDS", "rods: test hook: run file flush held\n");
 }
 
 }  // namespace rods

@@ -273,8 +273,7 @@ def every_dataset_readable(path):
 HOLD = dict(os.environ, RODS_RUN_FILE_STALL_SECONDS="1.0")
 for flushes in (12, 16):  # the first checkpoint is at step 10000, about the 11th flush
     d = os.path.join(work, "kill-in-flush-%d" % flushes)
-    p = subprocess.Popen([rods, "deposit", scene, "--out", d, "--threads", "1", "--quiet"] + OUT,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=HOLD)
+    p = start(["deposit", scene, "--out", d, "--threads", "1", "--quiet"] + OUT, env=HOLD)
     held = 0
     for line in p.stderr:
         held += "rods: test hook: run file flush held" in line
