@@ -11,6 +11,7 @@
 #include "contact_geometry.hpp"
 #include "contact_rewrite.hpp"
 #include "laws/contact_law.hpp"
+#include "laws/contact_law_lanes.hpp"
 #include "world.hpp"
 
 namespace rods {
@@ -159,7 +160,11 @@ void evaluateForces(const World& w, const Law& law, Record* contacts, ForceRecor
   const ParticleStore& p = w.particles;
   const double dt = w.params.dt;
   const double inv_dt = 1.0 / dt;
-  for (std::size_t k = begin; k < end; ++k) {
+  const laws::ConstantCohesion no_cohesion{0.0, 0.0, dt};  // unused: kCohesion is false
+  std::size_t k = begin;
+  for (; k + 4 <= end; k += 4)
+    laws::applyToFourContacts<false>(law, no_cohesion, p, inv_dt, dt, contacts + k, forces + k);
+  for (; k < end; ++k) {
     ContactState& c = contacts[k];
     const int a = c.a, b = c.b;
     const laws::BodyMotion ma = bodyMotion(p, a, inv_dt), mb = bodyMotion(p, b, inv_dt);
@@ -224,7 +229,16 @@ void forceAndGather(World& w, const Law& law, ContactState* contacts, std::size_
   const double inv_dt = 1.0 / dt;
   const laws::ConstantCohesion cohesion{w.params.cohesion_force, w.params.cohesion_range, dt};
   clearForceSums(p);
-  for (std::size_t k = 0; k < count; ++k) {
+  std::size_t k = 0;
+  for (; k + 4 <= count; k += 4) {  // four laws side by side, then their sums in list order
+    ContactForce f[4];
+    laws::applyToFourContacts<kCohesion>(law, cohesion, p, inv_dt, dt, contacts + k, f);
+    for (int j = 0; j < 4; ++j) {
+      if (kept) kept[k + j] = f[j];
+      addContactForce(p, contacts[k + j].a, contacts[k + j].b, f[j]);
+    }
+  }
+  for (; k < count; ++k) {
     ContactState& c = contacts[k];
     const int a = c.a, b = c.b;
     const laws::BodyMotion ma = bodyMotion(p, a, inv_dt), mb = bodyMotion(p, b, inv_dt);

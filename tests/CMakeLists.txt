@@ -6,7 +6,7 @@ target_link_libraries(rods_test_main PUBLIC Catch2::Catch2)
 
 set(RODS_TESTS test_shape test_contact_geometry test_integrator test_broadphase test_collisions
     test_static_contacts test_dynamics test_contact_laws test_energy test_feeder test_in_flight
-    test_random_pile test_contact_rewrite)
+    test_random_pile test_contact_rewrite test_contact_law_lanes)
 set(RODS_PARALLEL_TESTS test_graph_stepper)
 set(RODS_APP_TESTS test_deposition test_checkpoint test_stability test_analyze_run test_campaign
     test_slurm_launcher test_campaign_status test_campaign_run test_scaling_bench

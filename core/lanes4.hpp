@@ -1,0 +1,50 @@
+#pragma once
+// Four doubles as one value (GCC vector extensions): one AVX register when the build targets AVX
+// (RODS_ISA), two SSE2 registers otherwise. Every lane gets the IEEE operation of the scalar code
+// it mirrors (+ - * / sqrt are correctly rounded, the build has no fused multiply-add), so a kernel
+// written on D4 gives bit for bit its scalar twin's results; it only runs four of them at once.
+#include <cstdint>
+#include <immintrin.h>
+
+namespace rods::lanes {
+
+using D4 = double __attribute__((vector_size(32)));
+using M4 = std::int64_t __attribute__((vector_size(32)));  // a lane mask: all bits set or none
+
+inline D4 splat(double x) { return D4{x, x, x, x}; }
+
+inline D4 sqrt(D4 x) {
+#ifdef __AVX__
+  return _mm256_sqrt_pd(x);
+#else
+  const __m128d lo = _mm_sqrt_pd(__m128d{x[0], x[1]});
+  const __m128d hi = _mm_sqrt_pd(__m128d{x[2], x[3]});
+  return D4{lo[0], lo[1], hi[0], hi[1]};
+#endif
+}
+
+// True when some lane of m is set.
+inline bool any(M4 m) {
+#ifdef __AVX__
+  return _mm256_movemask_pd((__m256d)m) != 0;
+#else
+  return (m[0] | m[1] | m[2] | m[3]) != 0;
+#endif
+}
+
+// m ? a : b per lane.
+inline D4 select(M4 m, D4 a, D4 b) { return m ? a : b; }
+
+// std::max(lo, x) per lane: (lo < x) ? x : lo, so a NaN x gives lo, as std::max does.
+inline D4 maxOf(D4 lo, D4 x) { return select(lo < x, x, lo); }
+
+// std::clamp(x, lo, hi) per lane: x < lo ? lo : (hi < x ? hi : x).
+inline D4 clamp(D4 x, D4 lo, D4 hi) { return select(x < lo, lo, select(hi < x, hi, x)); }
+
+// std::abs per lane: the sign bit cleared.
+inline D4 abs(D4 x) {
+  const M4 magnitude = M4{} + 0x7fffffffffffffffLL;
+  return (D4)((M4)x & magnitude);  // vector casts reinterpret the bits
+}
+
+}  // namespace rods::lanes
