@@ -4,10 +4,7 @@
 // contact. Exact while the overlap is below the smaller width; see coresCross for the deep case.
 #include <algorithm>
 #include <cmath>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
+#include "lanes4.hpp"
 #include "vec2.hpp"
 
 namespace rods {
@@ -75,111 +72,74 @@ inline bool coresSeparated(const Vec2& a0, const Vec2& ea, double len_a, const V
   return outside(a0, ea, len_a, b0, b0 + eb) || outside(b0, eb, len_b, a0, a0 + ea);
 }
 
-// Vertex-edge offsets of two vertices against one edge, as vertexEdge computes them: for
-// vertex k (vx[k], vy[k]), the vector (dx[k], dy[k]) to the closest point of the edge from
-// (qx[0], qy[0]) to (qx[1], qy[1]), its squared length d2[k], and the signs of
-// side_k = cross(e, v - q0), the vertex's side of the edge's line (as segmentsCross computes it),
-// as bits: bit k when side_k > 0, bit 2 + k when side_k < 0 (neither for 0 or NaN); and `near`,
-// bit k when !(d2[k] > reach2), vertexEdge's in-range test (so a NaN distance is near, as there).
-struct TwoOffsets {
-  double dx[2], dy[2], d2[2];
-  unsigned side_signs, near;
-};
 // True when the two vertices lie strictly on opposite sides of the edge's line (segmentsCross's
-// test on the side products): side_signs 0b1001 (+, -) or 0b0110 (-, +).
+// test on the side products), from their signs as bits: bit k when side_k > 0, bit 2 + k when
+// side_k < 0 (neither for 0 or NaN), so 0b1001 (+, -) or 0b0110 (-, +).
 inline bool straddlesEdge(unsigned side_signs) { return (0x240u >> side_signs) & 1u; }
-inline void twoVertexEdgeOffsets(const double* vx, const double* vy, const double* qx, const double* qy,
-                                 double inv_e2, double reach2, TwoOffsets& o) {
-#if defined(__SSE2__)
-  // Both vertices at once in the two lanes: the same IEEE operations in the same order, and
-  // max/min with clamp's operand order (so a NaN passes through as it does in std::clamp).
-  const __m128d VX = _mm_loadu_pd(vx), VY = _mm_loadu_pd(vy);
-  const __m128d X0 = _mm_set1_pd(qx[0]), Y0 = _mm_set1_pd(qy[0]);
-  const __m128d EX = _mm_set1_pd(qx[1] - qx[0]), EY = _mm_set1_pd(qy[1] - qy[0]);
-  const __m128d RX = _mm_sub_pd(VX, X0), RY = _mm_sub_pd(VY, Y0);
-  const __m128d along = _mm_add_pd(_mm_mul_pd(RX, EX), _mm_mul_pd(RY, EY));
-  const __m128d side = _mm_sub_pd(_mm_mul_pd(EX, RY), _mm_mul_pd(EY, RX));
-  o.side_signs = static_cast<unsigned>(_mm_movemask_pd(_mm_cmpgt_pd(side, _mm_setzero_pd())) |
-                                       (_mm_movemask_pd(_mm_cmplt_pd(side, _mm_setzero_pd())) << 2));
-  __m128d t = _mm_mul_pd(along, _mm_set1_pd(inv_e2));
-  t = _mm_min_pd(_mm_set1_pd(1.0), _mm_max_pd(_mm_setzero_pd(), t));
-  const __m128d DX = _mm_sub_pd(_mm_add_pd(X0, _mm_mul_pd(t, EX)), VX);
-  const __m128d DY = _mm_sub_pd(_mm_add_pd(Y0, _mm_mul_pd(t, EY)), VY);
-  _mm_storeu_pd(o.dx, DX);
-  _mm_storeu_pd(o.dy, DY);
-  const __m128d D2 = _mm_add_pd(_mm_mul_pd(DX, DX), _mm_mul_pd(DY, DY));
-  _mm_storeu_pd(o.d2, D2);
-  o.near = static_cast<unsigned>(_mm_movemask_pd(_mm_cmpngt_pd(D2, _mm_set1_pd(reach2))));
-#else
-  const double ex = qx[1] - qx[0], ey = qy[1] - qy[0];
-  double side[2];
-  for (int k = 0; k < 2; ++k) {
-    const double t = std::clamp(((vx[k] - qx[0]) * ex + (vy[k] - qy[0]) * ey) * inv_e2, 0.0, 1.0);
-    o.dx[k] = (qx[0] + t * ex) - vx[k];
-    o.dy[k] = (qy[0] + t * ey) - vy[k];
-    o.d2[k] = o.dx[k] * o.dx[k] + o.dy[k] * o.dy[k];
-    side[k] = ex * (vy[k] - qy[0]) - ey * (vx[k] - qx[0]);
-  }
-  o.side_signs = (side[0] > 0 ? 1u : 0u) | (side[1] > 0 ? 2u : 0u) | (side[0] < 0 ? 4u : 0u) |
-                 (side[1] < 0 ? 8u : 0u);
-  o.near = (!(o.d2[0] > reach2) ? 1u : 0u) | (!(o.d2[1] > reach2) ? 2u : 0u);
-#endif
-}
 
 // The rod-rod case of forEachFeatureContact: the same four vertex-edge tests with the same
-// arithmetic, operation for operation (so the same bits), two at a time. All four distances are
-// known before the first branch, so a pair's misses cost no branch each. Returns
-// segmentsCross(a's core, b's core), from the same side products.
+// arithmetic, operation for operation (so the same bits), in the four lanes of one D4 (lanes 0, 1:
+// a's vertices against b's edge; lanes 2, 3: b's vertices against a's edge). All four distances,
+// normals and points are computed before the first branch, so a pair costs one square root and
+// one division for its four tests. Returns segmentsCross(a's core, b's core), from the same side
+// products.
 template <class Emit>
 [[gnu::always_inline]] inline bool forEachRodRodContact(const WorldShape& a, const WorldShape& b, double range,
                                                         Emit&& emit) {
+  using lanes::D4;
+  using lanes::M4;
+  using lanes::select;
+  using lanes::splat;
   const double ra = a.radius, rb = b.radius;
   const double reach = ra + rb + range;  // r_v + r_e + range for either owner (a sum commutes)
-  const double reach2 = reach * reach;
-  TwoOffsets on_b, on_a;  // a's vertices against b's edge; b's vertices against a's edge
-  twoVertexEdgeOffsets(a.vx, a.vy, b.vx, b.vy, b.inv_edge2, reach2, on_b);
-  twoVertexEdgeOffsets(b.vx, b.vy, a.vx, a.vy, a.inv_edge2, reach2, on_a);
-  const unsigned hits = on_b.near | (on_a.near << 2);
-  const bool cross = straddlesEdge(on_a.side_signs) & straddlesEdge(on_b.side_signs);
+  const D4 vx = {a.vx[0], a.vx[1], b.vx[0], b.vx[1]}, vy = {a.vy[0], a.vy[1], b.vy[0], b.vy[1]};
+  // Each lane's edge: from q0 to q1 of the other rod.
+  const D4 x0 = __builtin_shuffle(vx, M4{2, 2, 0, 0}), y0 = __builtin_shuffle(vy, M4{2, 2, 0, 0});
+  const D4 ex = __builtin_shuffle(vx, M4{3, 3, 1, 1}) - x0, ey = __builtin_shuffle(vy, M4{3, 3, 1, 1}) - y0;
+  const D4 rx = vx - x0, ry = vy - y0;
+  const D4 along = rx * ex + ry * ey;
+  const D4 side = ex * ry - ey * rx;
+  const D4 inv_e2 = {b.inv_edge2, b.inv_edge2, a.inv_edge2, a.inv_edge2};
+  // std::clamp(t, 0, 1) as min(1, max(0, t)) with that operand order: a NaN passes through.
+  const D4 zero = splat(0.0), one = splat(1.0);
+  D4 t = along * inv_e2;
+  t = select(zero > t, zero, t);
+  t = select(one < t, one, t);
+  const D4 dx = (x0 + t * ex) - vx, dy = (y0 + t * ey) - vy;
+  const D4 d2 = dx * dx + dy * dy;
+  const unsigned hits = lanes::bits(~(d2 > splat(reach * reach)));  // vertexEdge's !(d2 > reach2)
+  const unsigned above = lanes::bits(side > zero), below = lanes::bits(side < zero);
+  const bool cross = straddlesEdge((above & 3u) | ((below & 3u) << 2)) &
+                     straddlesEdge((above >> 2) | ((below >> 2) << 2));
   if (hits == 0) return cross;
-  const double r_sum = ra + rb;
+  // vertexEdge's hit branch for every lane at once (vertex radius r_v, edge radius r_e).
+  const D4 r_v = {ra, ra, rb, rb}, r_e = {rb, rb, ra, ra};
+  const D4 dist = lanes::sqrt(d2);
+  const D4 delta = splat(ra + rb) - dist;
+  const D4 inv_dist = one / dist;
+  const D4 nx = dx * inv_dist, ny = dy * inv_dist;
+  const D4 to_point = ((r_v * r_v - r_e * r_e + d2) * splat(0.5)) * inv_dist;  // vertex to radical line
+  const D4 px = vx + nx * to_point, py = vy + ny * to_point;
+  const unsigned on_core = hits & lanes::bits(~(dist > zero));  // no direction: the edge's normal
   VertexEdgeHit hit;
-  // vertexEdge's hit branch for vertex k of p (radius r_v) against q's edge (radius r_e).
-  auto fill = [&](const TwoOffsets& o, int k, const WorldShape& p, const WorldShape& q, double r_v,
-                  double r_e) {
-    const double d2 = o.d2[k];
-    const double dist = std::sqrt(d2);
-    hit.delta = r_sum - dist;
-    if (dist > 0.0) {
-      const double inv_dist = 1.0 / dist;
-      const double nx = o.dx[k] * inv_dist, ny = o.dy[k] * inv_dist;
-      const double to_point = (r_v * r_v - r_e * r_e + d2) * 0.5 * inv_dist;  // vertex to radical line
-      hit.normal = Vec2(nx, ny);
-      hit.point = Vec2(p.vx[k] + nx * to_point, p.vy[k] + ny * to_point);
+  auto emitLane = [&](int k, const WorldShape& p, const WorldShape& q, double rv) {
+    hit.delta = delta[k];
+    if (!((on_core >> k) & 1u)) {
+      hit.normal = Vec2(nx[k], ny[k]);
+      hit.point = Vec2(px[k], py[k]);
     } else {
       const double s = std::sqrt(q.inv_edge2);
       hit.normal = Vec2(-(q.vy[1] - q.vy[0]) * s, (q.vx[1] - q.vx[0]) * s);
-      hit.point = Vec2(p.vx[k] + hit.normal.x() * r_v, p.vy[k] + hit.normal.y() * r_v);
+      hit.point = Vec2(p.vx[k & 1] + hit.normal.x() * rv, p.vy[k & 1] + hit.normal.y() * rv);
     }
+    emit(k >> 1, k & 1, 0, hit);
   };
   // Written out four times on purpose: a loop over the hit bits with one emit site was measured
   // slower (34 M more instructions in 200 steps of a 6000-rod bed, bench/README.md).
-  if (hits & 1u) {
-    fill(on_b, 0, a, b, ra, rb);
-    emit(0, 0, 0, hit);
-  }
-  if (hits & 2u) {
-    fill(on_b, 1, a, b, ra, rb);
-    emit(0, 1, 0, hit);
-  }
-  if (hits & 4u) {
-    fill(on_a, 0, b, a, rb, ra);
-    emit(1, 0, 0, hit);
-  }
-  if (hits & 8u) {
-    fill(on_a, 1, b, a, rb, ra);
-    emit(1, 1, 0, hit);
-  }
+  if (hits & 1u) emitLane(0, a, b, ra);
+  if (hits & 2u) emitLane(1, a, b, ra);
+  if (hits & 4u) emitLane(2, b, a, rb);
+  if (hits & 8u) emitLane(3, b, a, rb);
   return cross;
 }
 

@@ -32,6 +32,15 @@ inline bool any(M4 m) {
 #endif
 }
 
+// Lane k of m as bit k.
+inline unsigned bits(M4 m) {
+#ifdef __AVX__
+  return static_cast<unsigned>(_mm256_movemask_pd((__m256d)m));
+#else
+  return static_cast<unsigned>((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
+#endif
+}
+
 // m ? a : b per lane.
 inline D4 select(M4 m, D4 a, D4 b) { return m ? a : b; }
 
