@@ -11,6 +11,7 @@
 #include "contact_geometry.hpp"
 #include "contact_rewrite.hpp"
 #include "laws/contact_law.hpp"
+#include "lanes4.hpp"
 #include "laws/contact_law_lanes.hpp"
 #include "world.hpp"
 
@@ -90,6 +91,44 @@ inline Aabb computeGeometryOf(const World& w, WorldGeometry& g, double margin, i
   g.vx[o + 1] = x1;
   g.vy[o + 1] = y1;
   return WorldGeometry::rodBox(x0, y0, x1, y1, r);
+}
+
+// Four particles' boxes, one lane each.
+struct BoxLanes {
+  lanes::D4 x0, y0, x1, y1;
+};
+
+// computeGeometryOf for four rods (2-vertex shapes) i[0..3] at once: the same vertices and boxes,
+// bit for bit (the cosines and sines are still libm's, one call each).
+inline BoxLanes computeRodGeometryOfFour(const World& w, WorldGeometry& g, double margin, const std::int32_t* i) {
+  using lanes::D4;
+  const ParticleStore& p = w.particles;
+  D4 c, sn, bx0, by0, bx1, by1, r, cx, cy;
+  for (int k = 0; k < 4; ++k) {
+    const WorldGeometry::ShapeInfo& s = g.shape_info[p.shape[i[k]]];
+    c[k] = std::cos(p.th[0][i[k]]);
+    sn[k] = std::sin(p.th[0][i[k]]);
+    bx0[k] = s.body[0];
+    by0[k] = s.body[1];
+    bx1[k] = s.body[2];
+    by1[k] = s.body[3];
+    r[k] = s.radius + 0.5 * margin;
+    cx[k] = p.x[0][i[k]];
+    cy[k] = p.y[0][i[k]];
+  }
+  const D4 x0 = cx + c * bx0 - sn * by0, y0 = cy + sn * bx0 + c * by0;
+  const D4 x1 = cx + c * bx1 - sn * by1, y1 = cy + sn * bx1 + c * by1;
+  for (int k = 0; k < 4; ++k) {
+    const int o = g.offset[i[k]];
+    g.vx[o] = x0[k];
+    g.vy[o] = y0[k];
+    g.vx[o + 1] = x1[k];
+    g.vy[o + 1] = y1[k];
+  }
+  // WorldGeometry::rodBox: std::min(a, b) is (b < a) ? b : a, std::max(a, b) is (a < b) ? b : a.
+  using lanes::select;
+  return BoxLanes{select(x1 < x0, x1, x0) - r, select(y1 < y0, y1, y0) - r, select(x0 < x1, x1, x0) + r,
+                  select(y0 < y1, y1, y0) + r};
 }
 
 struct NarrowphaseStats {

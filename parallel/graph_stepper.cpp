@@ -441,14 +441,9 @@ void GraphStepper::Impl::predict(int b) {
       predictRange<Integrator>(p.y, begin, end);
       predictRange<Integrator>(p.th, begin, end);
     });
-    for (std::size_t s = s0; s < s1; ++s) {
-      const std::int32_t i = band.owned[s];
-      const Aabb box = computeGeometryOf(w, geometry, range, i);
+    // After the geometry: the checks that stop the step, and the particle's next band.
+    auto place = [&](std::int32_t i, const Aabb& box) {
       const double cx = p.x[0][i], cy = p.y[0][i];
-      // How far any vertex can have moved in x or y since the pairs were found.
-      const double move = std::max(std::abs(cx - ref_x[i]), std::abs(cy - ref_y[i])) +
-                          vertex_reach[p.shape[i]] * std::abs(p.th[0][i] - ref_th[i]);
-      max_move = std::max(max_move, move);
       // Inside the (finite) domain means finite too: the four isfinite tests only for the rest.
       const bool in_domain = box.y1 <= domain.y1 && box.y0 >= domain.y0 && box.x0 >= domain.x0 && box.x1 <= domain.x1;
       const bool finite = in_domain || (std::isfinite(box.x0) && std::isfinite(box.y0) &&
@@ -456,14 +451,57 @@ void GraphStepper::Impl::predict(int b) {
       if (!finite || (has_box && (cx < box_limits.x0 || cx > box_limits.x1 || cy < box_limits.y0))) {
         if (band.bad_particle < 0) band.bad_particle = i;
         next_band[i] = b;  // keep the bookkeeping consistent; the step reports the error
-        continue;
+        return;
       }
       // Outside the domain the cells clamp (still correct) but the bands lose their balance.
       band.left_domain |= !in_domain;
-      if (one_band) continue;  // next_band is 0 for every particle, set when the band was made
+      if (one_band) return;  // next_band is 0 for every particle, set when the band was made
       const int nb = layout.bandOfY(grow(box).y0);
       next_band[i] = nb;
       if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
+    };
+    std::size_t s = s0;
+    if (geometry.rods_only) {  // four rods at a time, the same operations per lane
+      using lanes::D4;
+      using lanes::select;
+      D4 most = lanes::splat(0.0);
+      for (; s + 4 <= s1; s += 4) {
+        const std::int32_t* i = band.owned.data() + s;
+        const BoxLanes box = computeRodGeometryOfFour(w, geometry, range, i);
+        D4 cx, cy, th, ref_cx, ref_cy, ref_angle, reach;
+        for (int k = 0; k < 4; ++k) {
+          cx[k] = p.x[0][i[k]];
+          cy[k] = p.y[0][i[k]];
+          th[k] = p.th[0][i[k]];
+          ref_cx[k] = ref_x[i[k]];
+          ref_cy[k] = ref_y[i[k]];
+          ref_angle[k] = ref_th[i[k]];
+          reach[k] = vertex_reach[p.shape[i[k]]];
+        }
+        // The scalar loop's move: std::max(|dx|, |dy|) + reach |dtheta|, std::max(a, b) as (a < b) ? b : a.
+        const D4 dx = lanes::abs(cx - ref_cx), dy = lanes::abs(cy - ref_cy);
+        const D4 move = select(dx < dy, dy, dx) + reach * lanes::abs(th - ref_angle);
+        most = select(most < move, move, most);  // std::max(most, move)
+        const lanes::M4 in_domain = (box.y1 <= lanes::splat(domain.y1)) & (box.y0 >= lanes::splat(domain.y0)) &
+                                    (box.x0 >= lanes::splat(domain.x0)) & (box.x1 <= lanes::splat(domain.x1));
+        lanes::M4 to_check = ~in_domain;
+        if (has_box)
+          to_check |= (cx < lanes::splat(box_limits.x0)) | (cx > lanes::splat(box_limits.x1)) |
+                      (cy < lanes::splat(box_limits.y0));
+        if (one_band && !lanes::any(to_check)) continue;  // the usual case: nothing to record
+        for (int k = 0; k < 4; ++k) place(i[k], Aabb{box.x0[k], box.y0[k], box.x1[k], box.y1[k]});
+      }
+      for (int k = 0; k < 4; ++k) max_move = std::max(max_move, most[k]);  // max is exact in any order
+    }
+    for (; s < s1; ++s) {
+      const std::int32_t i = band.owned[s];
+      const Aabb box = computeGeometryOf(w, geometry, range, i);
+      const double cx = p.x[0][i], cy = p.y[0][i];
+      // How far any vertex can have moved in x or y since the pairs were found.
+      const double move = std::max(std::abs(cx - ref_x[i]), std::abs(cy - ref_y[i])) +
+                          vertex_reach[p.shape[i]] * std::abs(p.th[0][i] - ref_th[i]);
+      max_move = std::max(max_move, move);
+      place(i, box);
     }
   }
   band.max_move = std::isfinite(max_move) ? max_move : INFINITY;
