@@ -270,11 +270,11 @@ void forceAndGather(World& w, const Law& law, ContactState* contacts, std::size_
   clearForceSums(p);
   std::size_t k = 0;
   for (; k + 4 <= count; k += 4) {  // four laws side by side, then their sums in list order
-    ContactForce f[4];
-    laws::applyToFourContacts<kCohesion>(law, cohesion, p, inv_dt, dt, contacts + k, f);
+    const laws::ForceLanes f = laws::applyToFourContacts<kCohesion>(law, cohesion, p, inv_dt, dt, contacts + k);
     for (int j = 0; j < 4; ++j) {
-      if (kept) kept[k + j] = f[j];
-      addContactForce(p, contacts[k + j].a, contacts[k + j].b, f[j]);
+      const ContactForce fj{f.fx[j], f.fy[j], f.tau_a[j], f.tau_b[j]};
+      if (kept) kept[k + j] = fj;
+      addContactForce(p, contacts[k + j].a, contacts[k + j].b, fj);
     }
   }
   for (; k < count; ++k) {

@@ -17,11 +17,17 @@
 
 namespace rods::laws {
 
-// Contacts c[0..3] (consecutive records) of particles p: their forces into out[0..3], their
-// springs updated, exactly as four calls of ContactLaw::apply (and addCohesion) would.
-template <bool kCohesion, class Tangential, class Record, class ForceRecord>
-void applyToFourContacts(const ContactLaw<Tangential>& law, const ConstantCohesion& cohesion,
-                         const ParticleStore& p, double inv_dt, double dt, Record* c, ForceRecord* out) {
+// Four contacts' ContactForce fields, one lane each.
+struct ForceLanes {
+  lanes::D4 fx, fy, tau_a, tau_b;
+};
+
+// Contacts c[0..3] (consecutive records) of particles p: their forces, their springs updated,
+// exactly as four calls of ContactLaw::apply (and addCohesion) would.
+template <bool kCohesion, class Tangential, class Record>
+[[gnu::always_inline]] inline ForceLanes applyToFourContacts(const ContactLaw<Tangential>& law,
+                                                             const ConstantCohesion& cohesion, const ParticleStore& p,
+                                                             double inv_dt, double dt, Record* c) {
   using lanes::D4;
   using lanes::M4;
   using lanes::select;
@@ -117,11 +123,19 @@ void applyToFourContacts(const ContactLaw<Tangential>& law, const ConstantCohesi
     tau_a = tau_a + (rax * fcy - ray * fcx);
     tau_b = tau_b - (rbx * fcy - rby * fcx);
   }
+  return ForceLanes{fx, fy, tau_a, tau_b};
+}
+
+// The same, the forces into out[0..3].
+template <bool kCohesion, class Tangential, class Record, class ForceRecord>
+void applyToFourContacts(const ContactLaw<Tangential>& law, const ConstantCohesion& cohesion, const ParticleStore& p,
+                         double inv_dt, double dt, Record* c, ForceRecord* out) {
+  const ForceLanes f = applyToFourContacts<kCohesion>(law, cohesion, p, inv_dt, dt, c);
   for (int k = 0; k < 4; ++k) {
-    out[k].fx = fx[k];
-    out[k].fy = fy[k];
-    out[k].tau_a = tau_a[k];
-    out[k].tau_b = tau_b[k];
+    out[k].fx = f.fx[k];
+    out[k].fy = f.fy[k];
+    out[k].tau_a = f.tau_a[k];
+    out[k].tau_b = f.tau_b[k];
   }
 }
 
