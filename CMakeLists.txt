@@ -45,6 +45,11 @@ endif()
 if(RODS_ISA_USED STREQUAL "avx2")
   add_compile_options(-mavx2)
 endif()
+# GCC notes that 32-byte vectors (core/lanes4.hpp) are passed differently with and without AVX;
+# they are inline and never cross between objects built with different flags.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-psabi)
+endif()
 message(STATUS "rods: vector extension ${RODS_ISA_USED} (RODS_ISA = ${RODS_ISA})")
 if(RODS_SANITIZE)
   add_compile_options(-fsanitize=${RODS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

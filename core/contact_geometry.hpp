@@ -72,10 +72,10 @@ inline bool coresSeparated(const Vec2& a0, const Vec2& ea, double len_a, const V
   return outside(a0, ea, len_a, b0, b0 + eb) || outside(b0, eb, len_b, a0, a0 + ea);
 }
 
-// True when the two vertices lie strictly on opposite sides of the edge's line (segmentsCross's
+// 1 when the two vertices lie strictly on opposite sides of the edge's line (segmentsCross's
 // test on the side products), from their signs as bits: bit k when side_k > 0, bit 2 + k when
 // side_k < 0 (neither for 0 or NaN), so 0b1001 (+, -) or 0b0110 (-, +).
-inline bool straddlesEdge(unsigned side_signs) { return (0x240u >> side_signs) & 1u; }
+inline unsigned straddlesEdge(unsigned side_signs) { return (0x240u >> side_signs) & 1u; }
 
 // The rod-rod case of forEachFeatureContact: the same four vertex-edge tests with the same
 // arithmetic, operation for operation (so the same bits), in the four lanes of one D4 (lanes 0, 1:
@@ -94,8 +94,8 @@ template <class Emit>
   const double reach = ra + rb + range;  // r_v + r_e + range for either owner (a sum commutes)
   const D4 vx = {a.vx[0], a.vx[1], b.vx[0], b.vx[1]}, vy = {a.vy[0], a.vy[1], b.vy[0], b.vy[1]};
   // Each lane's edge: from q0 to q1 of the other rod.
-  const D4 x0 = __builtin_shuffle(vx, M4{2, 2, 0, 0}), y0 = __builtin_shuffle(vy, M4{2, 2, 0, 0});
-  const D4 ex = __builtin_shuffle(vx, M4{3, 3, 1, 1}) - x0, ey = __builtin_shuffle(vy, M4{3, 3, 1, 1}) - y0;
+  const D4 x0 = lanes::permute<2, 2, 0, 0>(vx), y0 = lanes::permute<2, 2, 0, 0>(vy);
+  const D4 ex = lanes::permute<3, 3, 1, 1>(vx) - x0, ey = lanes::permute<3, 3, 1, 1>(vy) - y0;
   const D4 rx = vx - x0, ry = vy - y0;
   const D4 along = rx * ex + ry * ey;
   const D4 side = ex * ry - ey * rx;
@@ -109,8 +109,8 @@ template <class Emit>
   const D4 d2 = dx * dx + dy * dy;
   const unsigned hits = lanes::bits(~(d2 > splat(reach * reach)));  // vertexEdge's !(d2 > reach2)
   const unsigned above = lanes::bits(side > zero), below = lanes::bits(side < zero);
-  const bool cross = straddlesEdge((above & 3u) | ((below & 3u) << 2)) &
-                     straddlesEdge((above >> 2) | ((below >> 2) << 2));
+  const bool cross = (straddlesEdge((above & 3u) | ((below & 3u) << 2)) &
+                      straddlesEdge((above >> 2) | ((below >> 2) << 2))) != 0;
   if (hits == 0) return cross;
   // vertexEdge's hit branch for every lane at once (vertex radius r_v, edge radius r_e).
   const D4 r_v = {ra, ra, rb, rb}, r_e = {rb, rb, ra, ra};

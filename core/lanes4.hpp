@@ -1,10 +1,15 @@
 #pragma once
 // Four doubles as one value (GCC vector extensions): one AVX register when the build targets AVX
-// (RODS_ISA), two SSE2 registers otherwise. Every lane gets the IEEE operation of the scalar code
+// (RODS_ISA), two SSE2 registers otherwise (plain doubles on other processors). Every lane gets the IEEE operation of the scalar code
 // it mirrors (+ - * / sqrt are correctly rounded, the build has no fused multiply-add), so a kernel
 // written on D4 gives bit for bit its scalar twin's results; it only runs four of them at once.
+#include <cmath>
 #include <cstdint>
+#if defined(__AVX__)
 #include <immintrin.h>
+#elif defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace rods::lanes {
 
@@ -14,12 +19,24 @@ using M4 = std::int64_t __attribute__((vector_size(32)));  // a lane mask: all b
 inline D4 splat(double x) { return D4{x, x, x, x}; }
 
 inline D4 sqrt(D4 x) {
-#ifdef __AVX__
+#if defined(__AVX__)
   return _mm256_sqrt_pd(x);
-#else
+#elif defined(__SSE2__)
   const __m128d lo = _mm_sqrt_pd(__m128d{x[0], x[1]});
   const __m128d hi = _mm_sqrt_pd(__m128d{x[2], x[3]});
   return D4{lo[0], lo[1], hi[0], hi[1]};
+#else
+  return D4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+#endif
+}
+
+// The lanes of x in the order i0..i3 (lane k of the result is lane i_k of x).
+template <int i0, int i1, int i2, int i3>
+inline D4 permute(D4 x) {
+#if defined(__clang__)
+  return __builtin_shufflevector(x, x, i0, i1, i2, i3);
+#else
+  return __builtin_shuffle(x, M4{i0, i1, i2, i3});
 #endif
 }
 
