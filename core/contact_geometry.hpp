@@ -87,8 +87,6 @@ template <class Emit>
 [[gnu::always_inline]] inline bool forEachRodRodContact(const WorldShape& a, const WorldShape& b, double range,
                                                         Emit&& emit) {
   using lanes::D4;
-  using lanes::M4;
-  using lanes::select;
   using lanes::splat;
   const double ra = a.radius, rb = b.radius;
   const double reach = ra + rb + range;  // r_v + r_e + range for either owner (a sum commutes)
@@ -100,11 +98,8 @@ template <class Emit>
   const D4 along = rx * ex + ry * ey;
   const D4 side = ex * ry - ey * rx;
   const D4 inv_e2 = {b.inv_edge2, b.inv_edge2, a.inv_edge2, a.inv_edge2};
-  // std::clamp(t, 0, 1) as min(1, max(0, t)) with that operand order: a NaN passes through.
   const D4 zero = splat(0.0), one = splat(1.0);
-  D4 t = along * inv_e2;
-  t = select(zero > t, zero, t);
-  t = select(one < t, one, t);
+  const D4 t = lanes::clamp(along * inv_e2, zero, one);  // std::clamp's: a NaN passes through
   const D4 dx = (x0 + t * ex) - vx, dy = (y0 + t * ey) - vy;
   const D4 d2 = dx * dx + dy * dy;
   const unsigned hits = lanes::bits(~(d2 > splat(reach * reach)));  // vertexEdge's !(d2 > reach2)

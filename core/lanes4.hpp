@@ -1,8 +1,9 @@
 #pragma once
 // Four doubles as one value (GCC vector extensions): one AVX register when the build targets AVX
-// (RODS_ISA), two SSE2 registers otherwise (plain doubles on other processors). Every lane gets the IEEE operation of the scalar code
-// it mirrors (+ - * / sqrt are correctly rounded, the build has no fused multiply-add), so a kernel
-// written on D4 gives bit for bit its scalar twin's results; it only runs four of them at once.
+// (RODS_ISA), two SSE2 registers otherwise (plain doubles on other processors). Every lane gets
+// the IEEE operation of the scalar code it mirrors (+ - * / sqrt are correctly rounded, the build
+// has no fused multiply-add), so a kernel written on D4 gives bit for bit its scalar twin's
+// results; it only runs four of them at once.
 #include <cmath>
 #include <cstdint>
 #if defined(__AVX__)

@@ -7,7 +7,7 @@
 // the compare after the first root). Four independent chains side by side hide that latency.
 // Every lane does the scalar code's IEEE operations in its order (branches become selects of
 // values both sides computed), so the forces and springs are bit for bit the scalar law's;
-// tests/test_contact_laws.cpp compares the two on random and edge-case contacts.
+// tests/test_contact_law_lanes.cpp compares the two on random and edge-case contacts.
 #include <cstddef>
 
 #include "../contact.hpp"
