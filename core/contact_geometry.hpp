@@ -72,70 +72,90 @@ inline bool coresSeparated(const Vec2& a0, const Vec2& ea, double len_a, const V
   return outside(a0, ea, len_a, b0, b0 + eb) || outside(b0, eb, len_b, a0, a0 + ea);
 }
 
-// 1 when the two vertices lie strictly on opposite sides of the edge's line (segmentsCross's
-// test on the side products), from their signs as bits: bit k when side_k > 0, bit 2 + k when
-// side_k < 0 (neither for 0 or NaN), so 0b1001 (+, -) or 0b0110 (-, +).
-inline unsigned straddlesEdge(unsigned side_signs) { return (0x240u >> side_signs) & 1u; }
+// The four vertex-edge tests of a rod pair, lane by lane: lanes 0, 1 are a's vertices against
+// b's edge, lanes 2, 3 b's vertices against a's edge (lane k is owner k / 2, vertex k % 2, so the
+// lanes come in key order). `hits` has bit k (and `hit_lanes` lane k) set where vertexEdge would
+// return true; the other fields hold vertexEdge's results in the hit lanes when hits != 0.
+struct RodRodLanes {
+  unsigned hits;
+  lanes::M4 hit_lanes;
+  bool cross;  // segmentsCross(a's core, b's core), from the same side products
+  lanes::D4 delta, nx, ny, px, py;
+};
 
-// The rod-rod case of forEachFeatureContact: the same four vertex-edge tests with the same
-// arithmetic, operation for operation (so the same bits), in the four lanes of one D4 (lanes 0, 1:
-// a's vertices against b's edge; lanes 2, 3: b's vertices against a's edge). All four distances,
-// normals and points are computed before the first branch, so a pair costs one square root and
-// one division for its four tests. Returns segmentsCross(a's core, b's core), from the same side
-// products.
-template <class Emit>
-[[gnu::always_inline]] inline bool forEachRodRodContact(const WorldShape& a, const WorldShape& b, double range,
-                                                        Emit&& emit) {
+// The same arithmetic as vertexEdge, operation for operation (so the same bits), on the four
+// lanes of one D4. All four distances are computed before the first branch, and the normals and
+// points of all four lanes after it, so a pair costs one square root and one division for its
+// four tests. ax, ay (bx, by) point at a rod's two vertices' x and y (WorldGeometry's vx, vy).
+[[gnu::always_inline]] inline RodRodLanes rodRodLanes(const double* ax, const double* ay, double ra,
+                                                      double inv_e2a, const double* bx, const double* by,
+                                                      double rb, double inv_e2b, double range) {
   using lanes::D4;
+  using lanes::M4;
   using lanes::splat;
-  const double ra = a.radius, rb = b.radius;
+  RodRodLanes out;
   const double reach = ra + rb + range;  // r_v + r_e + range for either owner (a sum commutes)
-  const D4 vx = {a.vx[0], a.vx[1], b.vx[0], b.vx[1]}, vy = {a.vy[0], a.vy[1], b.vy[0], b.vy[1]};
+  const D4 vx = lanes::loadTwoPairs(ax, bx), vy = lanes::loadTwoPairs(ay, by);
   // Each lane's edge: from q0 to q1 of the other rod.
   const D4 x0 = lanes::permute<2, 2, 0, 0>(vx), y0 = lanes::permute<2, 2, 0, 0>(vy);
   const D4 ex = lanes::permute<3, 3, 1, 1>(vx) - x0, ey = lanes::permute<3, 3, 1, 1>(vy) - y0;
   const D4 rx = vx - x0, ry = vy - y0;
   const D4 along = rx * ex + ry * ey;
   const D4 side = ex * ry - ey * rx;
-  const D4 inv_e2 = {b.inv_edge2, b.inv_edge2, a.inv_edge2, a.inv_edge2};
+  const D4 inv_e2 = {inv_e2b, inv_e2b, inv_e2a, inv_e2a};
   const D4 zero = splat(0.0), one = splat(1.0);
   const D4 t = lanes::clamp(along * inv_e2, zero, one);  // std::clamp's: a NaN passes through
   const D4 dx = (x0 + t * ex) - vx, dy = (y0 + t * ey) - vy;
   const D4 d2 = dx * dx + dy * dy;
-  const unsigned hits = lanes::bits(~(d2 > splat(reach * reach)));  // vertexEdge's !(d2 > reach2)
-  const unsigned above = lanes::bits(side > zero), below = lanes::bits(side < zero);
-  const bool cross = (straddlesEdge((above & 3u) | ((below & 3u) << 2)) &
-                      straddlesEdge((above >> 2) | ((below >> 2) << 2))) != 0;
-  if (hits == 0) return cross;
+  out.hit_lanes = ~(d2 > splat(reach * reach));  // vertexEdge's !(d2 > reach2)
+  out.hits = lanes::bits(out.hit_lanes);
+  // segmentsCross: each rod's two vertices strictly on opposite sides of the other's line. Lane k
+  // of `opposite` is set when its vertex is above the line and its partner vertex below.
+  const M4 opposite = (side > zero) & (lanes::permute<1, 0, 3, 2>(side) < zero);
+  const unsigned straddles = lanes::bits(opposite);
+  out.cross = (straddles & 3u) != 0 && (straddles & 12u) != 0;
+  if (out.hits == 0) return out;
   // vertexEdge's hit branch for every lane at once (vertex radius r_v, edge radius r_e).
   const D4 r_v = {ra, ra, rb, rb}, r_e = {rb, rb, ra, ra};
   const D4 dist = lanes::sqrt(d2);
-  const D4 delta = splat(ra + rb) - dist;
+  out.delta = splat(ra + rb) - dist;
   const D4 inv_dist = one / dist;
-  const D4 nx = dx * inv_dist, ny = dy * inv_dist;
+  out.nx = dx * inv_dist;
+  out.ny = dy * inv_dist;
   const D4 to_point = ((r_v * r_v - r_e * r_e + d2) * splat(0.5)) * inv_dist;  // vertex to radical line
-  const D4 px = vx + nx * to_point, py = vy + ny * to_point;
-  const unsigned on_core = hits & lanes::bits(~(dist > zero));  // no direction: the edge's normal
+  out.px = vx + out.nx * to_point;
+  out.py = vy + out.ny * to_point;
+  const M4 on_core = out.hit_lanes & ~(dist > zero);
+  if (lanes::any(on_core)) {  // a vertex exactly on the other core: the edge's normal, perp(e) / |e|
+    const D4 s = lanes::sqrt(inv_e2);
+    const D4 nx = (-ey) * s, ny = ex * s;
+    out.nx = lanes::select(on_core, nx, out.nx);
+    out.ny = lanes::select(on_core, ny, out.ny);
+    out.px = lanes::select(on_core, vx + nx * r_v, out.px);
+    out.py = lanes::select(on_core, vy + ny * r_v, out.py);
+  }
+  return out;
+}
+
+// The rod-rod case of forEachFeatureContact (rodRodLanes): emit(owner, vertex, 0, hit) for each
+// hit lane in key order. Returns segmentsCross(a's core, b's core).
+template <class Emit>
+[[gnu::always_inline]] inline bool forEachRodRodContact(const WorldShape& a, const WorldShape& b, double range,
+                                                        Emit&& emit) {
+  const RodRodLanes l = rodRodLanes(a.vx, a.vy, a.radius, a.inv_edge2, b.vx, b.vy, b.radius, b.inv_edge2, range);
+  if (l.hits == 0) return l.cross;
   VertexEdgeHit hit;
-  auto emitLane = [&](int k, const WorldShape& p, const WorldShape& q, double rv) {
-    hit.delta = delta[k];
-    if (!((on_core >> k) & 1u)) {
-      hit.normal = Vec2(nx[k], ny[k]);
-      hit.point = Vec2(px[k], py[k]);
-    } else {
-      const double s = std::sqrt(q.inv_edge2);
-      hit.normal = Vec2(-(q.vy[1] - q.vy[0]) * s, (q.vx[1] - q.vx[0]) * s);
-      hit.point = Vec2(p.vx[k & 1] + hit.normal.x() * rv, p.vy[k & 1] + hit.normal.y() * rv);
-    }
+  auto emitLane = [&](int k) {
+    hit.delta = l.delta[k];
+    hit.normal = Vec2(l.nx[k], l.ny[k]);
+    hit.point = Vec2(l.px[k], l.py[k]);
     emit(k >> 1, k & 1, 0, hit);
   };
-  // Written out four times on purpose: a loop over the hit bits with one emit site was measured
-  // slower (34 M more instructions in 200 steps of a 6000-rod bed, bench/README.md).
-  if (hits & 1u) emitLane(0, a, b, ra);
-  if (hits & 2u) emitLane(1, a, b, ra);
-  if (hits & 4u) emitLane(2, b, a, rb);
-  if (hits & 8u) emitLane(3, b, a, rb);
-  return cross;
+  if (l.hits & 1u) emitLane(0);
+  if (l.hits & 2u) emitLane(1);
+  if (l.hits & 4u) emitLane(2);
+  if (l.hits & 8u) emitLane(3);
+  return l.cross;
 }
 
 // True for the shapes forEachRodRodContact handles: two vertices joined by one edge of known length.

@@ -31,6 +31,15 @@ inline D4 sqrt(D4 x) {
 #endif
 }
 
+// {lo[0], lo[1], hi[0], hi[1]}: two 16-byte loads, not four scalar ones.
+inline D4 loadTwoPairs(const double* lo, const double* hi) {
+#if defined(__AVX__)
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(lo)), _mm_loadu_pd(hi), 1);
+#else
+  return D4{lo[0], lo[1], hi[0], hi[1]};
+#endif
+}
+
 // The lanes of x in the order i0..i3 (lane k of the result is lane i_k of x).
 template <int i0, int i1, int i2, int i3>
 inline D4 permute(D4 x) {
@@ -58,6 +67,9 @@ inline unsigned bits(M4 m) {
   return static_cast<unsigned>((m[0] & 1) | (m[1] & 2) | (m[2] & 4) | (m[3] & 8));
 #endif
 }
+
+// The number of bits set in the low four bits of m (a lane mask's bits()).
+inline unsigned countBits(unsigned m) { return (0x4332322132212110ull >> (4 * (m & 15u))) & 15u; }
 
 // m ? a : b per lane.
 inline D4 select(M4 m, D4 a, D4 b) { return m ? a : b; }

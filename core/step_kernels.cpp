@@ -104,6 +104,12 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
   if (g.rods_only) {  // nearly every scene: rods in a box of rod-shaped walls
     const std::uint32_t* shape = w.particles.shape.data();
     const WorldGeometry::ShapeInfo* info = g.shape_info.data();
+    const double* vx = g.vx.data();
+    const double* vy = g.vy.data();
+    // The statistics in lanes, reduced at the end: a maximum and a count do not depend on order
+    // (no NaN enters the maximum: maxOf keeps the old value, as std::max does).
+    lanes::D4 deepest = lanes::splat(stats.max_overlap);
+    const lanes::D4 counted_from = lanes::splat(-in_range);  // not the pairs detected just beyond d_c
     // No box test first: the kept pairs passed the core-separation test when found, so nearly all
     // of their boxes overlap (11,468 of 11,874 per step on the d = 5 bed), and the four distances
     // reject the others for about what the two boxes cost every pair.
@@ -113,10 +119,26 @@ void forEachContactOfPairs(const World& w, const WorldGeometry& g, const std::ui
       const int a = static_cast<int>(id_a), b = static_cast<int>(id_b);  // ids are indices
       const WorldGeometry::ShapeInfo& ia = info[shape[a]];
       const WorldGeometry::ShapeInfo& ib = info[shape[b]];
-      const WorldShape sa{g.vx.data() + 2 * a, g.vy.data() + 2 * a, 2, 1, ia.radius, ia.inv_edge2};
-      const WorldShape sb{g.vx.data() + 2 * b, g.vy.data() + 2 * b, 2, 1, ib.radius, ib.inv_edge2};
-      if (forEachRodRodContact(sa, sb, range, emitFor(id_a, id_b, a, b))) ++stats.core_crossings;
+      const RodRodLanes l = rodRodLanes(vx + 2 * a, vy + 2 * a, ia.radius, ia.inv_edge2, vx + 2 * b, vy + 2 * b,
+                                        ib.radius, ib.inv_edge2, range);
+      stats.core_crossings += l.cross;
+      if (l.hits == 0) continue;
+      deepest = lanes::select(l.hit_lanes, lanes::maxOf(deepest, l.delta), deepest);
+      stats.contacts += lanes::countBits(l.hits & lanes::bits(l.delta >= counted_from));
+      // Lane k is owner k / 2, vertex k % 2 (rodRodLanes), edge 0.
+      const std::uint64_t pair_key = FeatureKey::pack(id_a, id_b, 0, 0, 0);
+      auto emitLane = [&](int lane) {
+        const VertexEdgeHit h{l.delta[lane], Vec2(l.nx[lane], l.ny[lane]), Vec2(l.px[lane], l.py[lane])};
+        store(pair_key | FeatureKey::pack(0, 0, lane >> 1, lane & 1, 0), a, b, lane >> 1, h);
+      };
+      // Written out four times on purpose: a loop over the hit bits with one emit site was
+      // measured slower (34 M more instructions in 200 steps of a 6000-rod bed, bench/README.md).
+      if (l.hits & 1u) emitLane(0);
+      if (l.hits & 2u) emitLane(1);
+      if (l.hits & 4u) emitLane(2);
+      if (l.hits & 8u) emitLane(3);
     }
+    for (int lane = 0; lane < 4; ++lane) stats.max_overlap = std::max(stats.max_overlap, deepest[lane]);
     out_stats = stats;
     return;
   }

@@ -162,3 +162,72 @@ TEST_CASE("a box computed from the stored vertices is bit for bit the one the ge
   }
   CHECK(differ == 0);
 }
+
+TEST_CASE("the rod-only narrowphase gives the general path's contacts and statistics",
+          "[broadphase][narrowphase]") {
+  // A cohesive random pile squeezed towards its floor so that rods overlap, some deeply enough
+  // for crossing cores, and some pairs lie in the band just beyond d_c that is detected but not
+  // counted.
+  RandomPileSpec spec;
+  spec.count = 300;
+  spec.aspect_ratio = 4.0;
+  spec.bond_number = 1e3;
+  spec.tries = 4;
+  World w = makeRandomPile(spec);
+  ParticleStore& p = w.particles;
+  for (int i = p.first_mobile; i < p.size(); ++i) {
+    p.y[0][i] *= 0.8;
+    if (i % 7 == 0) p.th[0][i] += 0.8;  // turned across its neighbours: crossing cores
+  }
+  WorldGeometry g;
+  g.layout(w);
+  REQUIRE(g.rods_only);
+  computeGeometry(w, g, 0, p.size());
+  REQUIRE(w.params.hasCohesion());
+  const double range = 0.05;  // w: wider than d_c, for many pairs detected beyond it
+  std::vector<Aabb> boxes;
+  for (int i = 0; i < p.size(); ++i) boxes.push_back(g.boxOf(w, i, range));
+  const std::vector<std::uint64_t> pairs = bruteForce(boxes, p.id, p.first_mobile);
+
+  std::vector<Contact> fast, general;
+  NarrowphaseStats fast_stats, general_stats;
+  narrowphase(w, g, pairs.data(), 0, pairs.size(), range, fast, fast_stats);
+  g.rods_only = false;  // the path for any shapes: the same vertex-edge tests, one at a time
+  narrowphase(w, g, pairs.data(), 0, pairs.size(), range, general, general_stats);
+
+  // The statistics, counted from the contacts and the cores themselves.
+  std::uint64_t in_range = 0, crossings = 0;
+  double deepest = 0.0;
+  for (const Contact& c : general) {
+    if (c.delta >= -w.params.contactRange()) ++in_range;
+    deepest = std::max(deepest, c.delta);
+  }
+  for (const std::uint64_t pair : pairs) {
+    const WorldShape a = g.shapeOf(w, static_cast<int>(pair >> 32));
+    const WorldShape b = g.shapeOf(w, static_cast<int>(static_cast<std::uint32_t>(pair)));
+    crossings += segmentsCross(Vec2(a.vx[0], a.vy[0]), Vec2(a.vx[1], a.vy[1]), Vec2(b.vx[0], b.vy[0]),
+                               Vec2(b.vx[1], b.vy[1]));
+  }
+  INFO(general.size() << " contacts, " << in_range << " in range, " << crossings << " crossings, deepest " << deepest);
+  CHECK(general.size() > in_range);  // the sample has pairs just beyond d_c
+  CHECK(crossings > 0);
+  CHECK(deepest > 0.05);
+  CHECK(general_stats.contacts == in_range);
+  CHECK(general_stats.core_crossings == crossings);
+  CHECK(general_stats.max_overlap == deepest);
+  CHECK(fast_stats.contacts == general_stats.contacts);
+  CHECK(fast_stats.core_crossings == general_stats.core_crossings);
+  CHECK(fast_stats.max_overlap == general_stats.max_overlap);
+  REQUIRE(fast.size() == general.size());
+  for (std::size_t k = 0; k < fast.size(); ++k) {
+    INFO("contact " << k);
+    REQUIRE(fast[k].key == general[k].key);
+    CHECK(fast[k].a == general[k].a);
+    CHECK(fast[k].b == general[k].b);
+    CHECK(fast[k].nx == general[k].nx);
+    CHECK(fast[k].ny == general[k].ny);
+    CHECK(fast[k].px == general[k].px);
+    CHECK(fast[k].py == general[k].py);
+    CHECK(fast[k].delta == general[k].delta);
+  }
+}
