@@ -6,6 +6,7 @@
 // results; it only runs four of them at once.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #if defined(__AVX__)
 #include <immintrin.h>
 #elif defined(__SSE2__)
@@ -37,6 +38,30 @@ inline D4 loadTwoPairs(const double* lo, const double* hi) {
   return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(lo)), _mm_loadu_pd(hi), 1);
 #else
   return D4{lo[0], lo[1], hi[0], hi[1]};
+#endif
+}
+
+// Four doubles from x[0..3] and to them (no alignment needed).
+inline D4 load(const double* x) {
+  D4 v;
+  std::memcpy(&v, x, sizeof v);
+  return v;
+}
+inline void store(double* x, D4 v) { std::memcpy(x, &v, sizeof v); }
+
+// {a0, b0, a1, b1} and {a2, b2, a3, b3}: two lanes' values side by side, as pairs are stored.
+inline D4 interleaveLow(D4 a, D4 b) {
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, 0, 4, 1, 5);
+#else
+  return __builtin_shuffle(a, b, M4{0, 4, 1, 5});
+#endif
+}
+inline D4 interleaveHigh(D4 a, D4 b) {
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, 2, 6, 3, 7);
+#else
+  return __builtin_shuffle(a, b, M4{2, 6, 3, 7});
 #endif
 }
 

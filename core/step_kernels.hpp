@@ -99,36 +99,73 @@ struct BoxLanes {
 };
 
 // computeGeometryOf for four rods (2-vertex shapes) i[0..3] at once: the same vertices and boxes,
-// bit for bit (the cosines and sines are still libm's, one call each).
-inline BoxLanes computeRodGeometryOfFour(const World& w, WorldGeometry& g, double margin, const std::int32_t* i) {
+// bit for bit (the cosines and sines are still libm's, one call each). Four consecutive rods of
+// one shape in a geometry of rods only (a band's usual block: `in_a_row`) are read and written with
+// whole-vector loads and stores.
+inline BoxLanes computeRodGeometryOfFour(const World& w, WorldGeometry& g, double margin, const std::int32_t* i,
+                                         bool in_a_row = false) {
   using lanes::D4;
   const ParticleStore& p = w.particles;
   D4 c, sn, bx0, by0, bx1, by1, r, cx, cy;
-  for (int k = 0; k < 4; ++k) {
-    const WorldGeometry::ShapeInfo& s = g.shape_info[p.shape[i[k]]];
-    c[k] = std::cos(p.th[0][i[k]]);
-    sn[k] = std::sin(p.th[0][i[k]]);
-    bx0[k] = s.body[0];
-    by0[k] = s.body[1];
-    bx1[k] = s.body[2];
-    by1[k] = s.body[3];
-    r[k] = s.radius + 0.5 * margin;
-    cx[k] = p.x[0][i[k]];
-    cy[k] = p.y[0][i[k]];
+  if (in_a_row) {
+    const int i0 = i[0];
+    const WorldGeometry::ShapeInfo& s = g.shape_info[p.shape[i0]];
+    const D4 th = lanes::load(p.th[0].data() + i0);
+    for (int k = 0; k < 4; ++k) {
+      c[k] = std::cos(th[k]);
+      sn[k] = std::sin(th[k]);
+    }
+    bx0 = lanes::splat(s.body[0]);
+    by0 = lanes::splat(s.body[1]);
+    bx1 = lanes::splat(s.body[2]);
+    by1 = lanes::splat(s.body[3]);
+    r = lanes::splat(s.radius + 0.5 * margin);
+    cx = lanes::load(p.x[0].data() + i0);
+    cy = lanes::load(p.y[0].data() + i0);
+  } else {
+    for (int k = 0; k < 4; ++k) {
+      const WorldGeometry::ShapeInfo& s = g.shape_info[p.shape[i[k]]];
+      c[k] = std::cos(p.th[0][i[k]]);
+      sn[k] = std::sin(p.th[0][i[k]]);
+      bx0[k] = s.body[0];
+      by0[k] = s.body[1];
+      bx1[k] = s.body[2];
+      by1[k] = s.body[3];
+      r[k] = s.radius + 0.5 * margin;
+      cx[k] = p.x[0][i[k]];
+      cy[k] = p.y[0][i[k]];
+    }
   }
   const D4 x0 = cx + c * bx0 - sn * by0, y0 = cy + sn * bx0 + c * by0;
   const D4 x1 = cx + c * bx1 - sn * by1, y1 = cy + sn * bx1 + c * by1;
-  for (int k = 0; k < 4; ++k) {
-    const int o = g.offset[i[k]];
-    g.vx[o] = x0[k];
-    g.vy[o] = y0[k];
-    g.vx[o + 1] = x1[k];
-    g.vy[o + 1] = y1[k];
+  if (in_a_row) {  // vertices 2 i and 2 i + 1 of rods i0..i0 + 3: eight doubles in a row
+    double* vx = g.vx.data() + 2 * i[0];
+    double* vy = g.vy.data() + 2 * i[0];
+    lanes::store(vx, lanes::interleaveLow(x0, x1));
+    lanes::store(vx + 4, lanes::interleaveHigh(x0, x1));
+    lanes::store(vy, lanes::interleaveLow(y0, y1));
+    lanes::store(vy + 4, lanes::interleaveHigh(y0, y1));
+  } else {
+    for (int k = 0; k < 4; ++k) {
+      const int o = g.offset[i[k]];
+      g.vx[o] = x0[k];
+      g.vy[o] = y0[k];
+      g.vx[o + 1] = x1[k];
+      g.vy[o + 1] = y1[k];
+    }
   }
   // WorldGeometry::rodBox: std::min(a, b) is (b < a) ? b : a, std::max(a, b) is (a < b) ? b : a.
   using lanes::select;
   return BoxLanes{select(x1 < x0, x1, x0) - r, select(y1 < y0, y1, y0) - r, select(x0 < x1, x1, x0) + r,
                   select(y0 < y1, y1, y0) + r};
+}
+
+// True when rods i[0..3] are consecutive particles of one shape in a geometry of rods only
+// (vertex offsets 2 i): computeRodGeometryOfFour's whole-vector case. i is ascending.
+inline bool rodsInARow(const World& w, const WorldGeometry& g, const std::int32_t* i) {
+  const std::uint32_t* shape = w.particles.shape.data();
+  return g.rods_only && i[3] - i[0] == 3 && shape[i[0]] == shape[i[1]] && shape[i[1]] == shape[i[2]] &&
+         shape[i[2]] == shape[i[3]];
 }
 
 struct NarrowphaseStats {
@@ -246,8 +283,8 @@ inline void clearForceSums(ParticleStore& p) {
   std::fill(p.contact_count.begin(), p.contact_count.end(), 0);
 }
 inline void addContactForce(ParticleStore& p, int a, int b, const ContactForce& f) {
-  if (p.contact_count[a] < 65535) ++p.contact_count[a];
-  if (p.contact_count[b] < 65535) ++p.contact_count[b];
+  p.contact_count[a] += p.contact_count[a] < 65535;  // saturating, without a branch
+  p.contact_count[b] += p.contact_count[b] < 65535;
   p.fx[a] += f.fx;
   p.fy[a] += f.fy;
   p.tau[a] += f.tau_a;
@@ -256,13 +293,9 @@ inline void addContactForce(ParticleStore& p, int a, int b, const ContactForce& 
   p.tau[b] += f.tau_b;
 }
 
-// One pass for a whole key-ordered contact list (the one-band graph step): each contact's law,
-// then its cohesion (kCohesion), then its sum into the particles, with the operations of
-// evaluateForces, applyCohesion and gatherForces in their order, so the particles' forces are
-// bit for bit theirs. No force is stored unless `kept` (output) is given: contact k's goes to
-// kept[k].
-template <bool kCohesion, class Law>
-void forceAndGather(World& w, const Law& law, ContactState* contacts, std::size_t count, ContactForce* kept) {
+// forceAndGather's loop, with or without keeping the forces (a test per contact less).
+template <bool kCohesion, bool kKeep, class Law>
+void forceAndGatherLoop(World& w, const Law& law, ContactState* contacts, std::size_t count, ContactForce* kept) {
   ParticleStore& p = w.particles;
   const double dt = w.params.dt;
   const double inv_dt = 1.0 / dt;
@@ -273,7 +306,7 @@ void forceAndGather(World& w, const Law& law, ContactState* contacts, std::size_
     const laws::ForceLanes f = laws::applyToFourContacts<kCohesion>(law, cohesion, p, inv_dt, dt, contacts + k);
     for (int j = 0; j < 4; ++j) {
       const ContactForce fj{f.fx[j], f.fy[j], f.tau_a[j], f.tau_b[j]};
-      if (kept) kept[k + j] = fj;
+      if constexpr (kKeep) kept[k + j] = fj;
       addContactForce(p, contacts[k + j].a, contacts[k + j].b, fj);
     }
   }
@@ -285,9 +318,22 @@ void forceAndGather(World& w, const Law& law, ContactState* contacts, std::size_
     ContactForce f;
     law.apply(c, f, ma, mb, m_eff, dt);
     if constexpr (kCohesion) laws::addCohesion(c, f, cohesion, ma, mb);
-    if (kept) kept[k] = f;
+    if constexpr (kKeep) kept[k] = f;
     addContactForce(p, a, b, f);
   }
+}
+
+// One pass for a whole key-ordered contact list (the one-band graph step): each contact's law,
+// then its cohesion (kCohesion), then its sum into the particles, with the operations of
+// evaluateForces, applyCohesion and gatherForces in their order, so the particles' forces are
+// bit for bit theirs. No force is stored unless `kept` (output) is given: contact k's goes to
+// kept[k].
+template <bool kCohesion, class Law>
+void forceAndGather(World& w, const Law& law, ContactState* contacts, std::size_t count, ContactForce* kept) {
+  if (kept)
+    forceAndGatherLoop<kCohesion, true>(w, law, contacts, count, kept);
+  else
+    forceAndGatherLoop<kCohesion, false>(w, law, contacts, count, kept);
 }
 
 }  // namespace rods

@@ -467,16 +467,28 @@ void GraphStepper::Impl::predict(int b) {
       D4 most = lanes::splat(0.0);
       for (; s + 4 <= s1; s += 4) {
         const std::int32_t* i = band.owned.data() + s;
-        const BoxLanes box = computeRodGeometryOfFour(w, geometry, range, i);
+        const bool in_a_row = rodsInARow(w, geometry, i);
+        const BoxLanes box = computeRodGeometryOfFour(w, geometry, range, i, in_a_row);
         D4 cx, cy, th, ref_cx, ref_cy, ref_angle, reach;
-        for (int k = 0; k < 4; ++k) {
-          cx[k] = p.x[0][i[k]];
-          cy[k] = p.y[0][i[k]];
-          th[k] = p.th[0][i[k]];
-          ref_cx[k] = ref_x[i[k]];
-          ref_cy[k] = ref_y[i[k]];
-          ref_angle[k] = ref_th[i[k]];
-          reach[k] = vertex_reach[p.shape[i[k]]];
+        if (in_a_row) {
+          const int i0 = i[0];
+          cx = lanes::load(p.x[0].data() + i0);
+          cy = lanes::load(p.y[0].data() + i0);
+          th = lanes::load(p.th[0].data() + i0);
+          ref_cx = lanes::load(ref_x.data() + i0);
+          ref_cy = lanes::load(ref_y.data() + i0);
+          ref_angle = lanes::load(ref_th.data() + i0);
+          reach = lanes::splat(vertex_reach[p.shape[i0]]);
+        } else {
+          for (int k = 0; k < 4; ++k) {
+            cx[k] = p.x[0][i[k]];
+            cy[k] = p.y[0][i[k]];
+            th[k] = p.th[0][i[k]];
+            ref_cx[k] = ref_x[i[k]];
+            ref_cy[k] = ref_y[i[k]];
+            ref_angle[k] = ref_th[i[k]];
+            reach[k] = vertex_reach[p.shape[i[k]]];
+          }
         }
         // The scalar loop's move: std::max(|dx|, |dy|) + reach |dtheta|, std::max(a, b) as (a < b) ? b : a.
         const D4 dx = lanes::abs(cx - ref_cx), dy = lanes::abs(cy - ref_cy);
