@@ -1,5 +1,6 @@
 #include "scaling_bench.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +38,8 @@ void checkOptions(const ScalingBenchOptions& o) {
     throw std::invalid_argument("--d must be between 1 and 50, not " + std::to_string(o.aspect_ratio));
   if (!(o.bond_number >= 0.0)) throw std::invalid_argument("--bo must be >= 0");
   if (!(o.seconds > 0.0 && o.seconds <= 3600.0)) throw std::invalid_argument("--seconds must be in (0, 3600]");
+  if (o.rounds < 1 || o.rounds > 100)
+    throw std::invalid_argument("--rounds must be 1..100, not " + std::to_string(o.rounds));
 }
 
 // The thread counts asked for, else the default list for this many cores.
@@ -93,11 +96,26 @@ void compareWithFirst(ScalingPoint& p, const std::vector<ScalingPoint>& earlier)
   p.efficiency = p.speedup * base_threads / p.threads;
 }
 
-void printPoint(const ScalingPoint& p) {
-  std::fprintf(stderr, "rods bench: %d thread%s: %.3g M particle-steps/s (%llu steps in %.2f s)\n", p.threads,
-               p.threads == 1 ? "" : "s", p.particle_steps_per_s / 1e6, static_cast<unsigned long long>(p.steps),
+void printPoint(const ScalingPoint& p, int round, int rounds) {
+  char of[48] = "";
+  if (rounds > 1) std::snprintf(of, sizeof of, " (round %d of %d)", round + 1, rounds);
+  std::fprintf(stderr, "rods bench: %d thread%s%s: %.3g M particle-steps/s (%llu steps in %.2f s)\n", p.threads,
+               p.threads == 1 ? "" : "s", of, p.particle_steps_per_s / 1e6, static_cast<unsigned long long>(p.steps),
                p.seconds);
   std::fflush(stderr);
+}
+
+// The round of median speed among `timed` (the lower median of an even count), with every
+// round's speed in round_rates.
+ScalingPoint medianRound(const std::vector<ScalingPoint>& timed) {
+  std::vector<ScalingPoint> sorted = timed;
+  std::sort(sorted.begin(), sorted.end(), [](const ScalingPoint& a, const ScalingPoint& b) {
+    return a.particle_steps_per_s < b.particle_steps_per_s;
+  });
+  ScalingPoint p = sorted[(sorted.size() - 1) / 2];
+  p.round_rates.clear();
+  for (const ScalingPoint& t : timed) p.round_rates.push_back(t.particle_steps_per_s);
+  return p;
 }
 
 }  // namespace
@@ -114,11 +132,17 @@ ScalingResult runScalingBench(const ScalingBenchOptions& o) {
   r.bond_number = o.bond_number;
   r.bed = o.bed;
   const WorldState bed = loadBed(o, r);
-  for (int t : threads) {
-    ScalingPoint p = timeSteps(bed, t, o.seconds, r.rods);
+  // Rounds interleave the thread counts, so that a drift of the machine's speed reaches all alike.
+  std::vector<std::vector<ScalingPoint>> timed(threads.size());
+  for (int round = 0; round < o.rounds; ++round)
+    for (std::size_t k = 0; k < threads.size(); ++k) {
+      timed[k].push_back(timeSteps(bed, threads[k], o.seconds, r.rods));
+      if (o.progress) printPoint(timed[k].back(), round, o.rounds);
+    }
+  for (const std::vector<ScalingPoint>& rounds : timed) {
+    ScalingPoint p = medianRound(rounds);
     compareWithFirst(p, r.points);
     r.points.push_back(p);
-    if (o.progress) printPoint(p);
   }
   return r;
 }
@@ -138,10 +162,23 @@ std::string scalingTable(const ScalingResult& r) {
                   r.load_average);
     s << line;
   }
-  s << "threads  ms/step  M particle-steps/s  speed-up  efficiency\n";
+  const std::size_t rounds = r.points.empty() ? 1 : r.points.front().round_rates.size();
+  s << "threads  ms/step  M particle-steps/s  speed-up  efficiency";
+  if (rounds > 1) s << "  rounds: min - max";
+  s << "\n";
   for (const ScalingPoint& p : r.points) {
-    std::snprintf(line, sizeof line, "%7d  %7.3f  %18.3f  %8.2f  %9.0f %%\n", p.threads,
+    std::snprintf(line, sizeof line, "%7d  %7.3f  %18.3f  %8.2f  %9.0f %%", p.threads,
                   1e3 * p.seconds / double(p.steps), p.particle_steps_per_s / 1e6, p.speedup, 100 * p.efficiency);
+    s << line;
+    if (rounds > 1) {
+      const auto [lo, hi] = std::minmax_element(p.round_rates.begin(), p.round_rates.end());
+      std::snprintf(line, sizeof line, "  %8.3f - %.3f", *lo / 1e6, *hi / 1e6);
+      s << line;
+    }
+    s << "\n";
+  }
+  if (rounds > 1) {
+    std::snprintf(line, sizeof line, "(medians of %zu rounds; each round timed every thread count in turn)\n", rounds);
     s << line;
   }
   return s.str();
@@ -157,7 +194,9 @@ std::string scalingJson(const ScalingResult& r) {
     const ScalingPoint& p = r.points[k];
     s << (k ? "," : "") << "\n    {\"threads\": " << p.threads << ", \"steps\": " << p.steps << ", \"seconds\": " << p.seconds
       << ", \"particle_steps_per_s\": " << p.particle_steps_per_s << ", \"speedup\": " << p.speedup
-      << ", \"efficiency\": " << p.efficiency << "}";
+      << ", \"efficiency\": " << p.efficiency << ", \"rounds\": [";
+    for (std::size_t j = 0; j < p.round_rates.size(); ++j) s << (j ? ", " : "") << p.round_rates[j];
+    s << "]}";
   }
   s << "\n  ]\n}\n";
   return s.str();

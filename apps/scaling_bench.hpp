@@ -16,17 +16,19 @@ struct ScalingBenchOptions {
   double bond_number = 0.0;
   BedKind bed = BedKind::Deposited;
   std::vector<int> threads;  // empty: 1, 2, 4, ... up to the cores, and the cores
-  double seconds = 2.0;      // timed per thread count (after a short warm-up)
+  double seconds = 2.0;      // timed per thread count and round (after a short warm-up)
+  int rounds = 1;            // each round times every thread count in turn; the median round is kept
   std::string cache_dir;     // settled beds; empty: defaultBedCache()
   bool progress = true;      // a line per thread count on stderr, and one while a bed is built
 };
 
 struct ScalingPoint {
   int threads = 1;
-  std::uint64_t steps = 0;
+  std::uint64_t steps = 0;  // of the median round (the lower one of an even count)
   double seconds = 0;
   double particle_steps_per_s = 0;
   double speedup = 1, efficiency = 1;  // against the first point
+  std::vector<double> round_rates;    // particle-steps/s of every round, in their order
 };
 
 struct ScalingResult {

@@ -51,6 +51,19 @@ r = bench("--quiet")
 assert r.returncode == 0 and "built now" not in r.stdout and r.stderr == "", (r.stdout, r.stderr)
 assert re.search(r"^\s+1\s", r.stdout, re.M), r.stdout
 
+# Rounds: the median round of each thread count, the spread in the table, every round in the JSON.
+r = bench("--quiet", "--threads", "1,2", "--rounds", "3", "--json", out)
+assert r.returncode == 0, r.stderr
+assert "rounds: min - max" in r.stdout and "(medians of 3 rounds" in r.stdout, r.stdout
+rows = [l.split() for l in r.stdout.splitlines() if re.match(r"^\s+\d+\s+[0-9.]+\s+[0-9.]+\s+[0-9.]+\s+\d+ %\s+[0-9.]+ - [0-9.]+$", l)]
+assert [int(x[0]) for x in rows] == [1, 2], r.stdout
+with open(out) as f:
+    j = json.load(f)
+for p in j["points"]:
+    assert len(p["rounds"]) == 3 and p["particle_steps_per_s"] == sorted(p["rounds"])[1], p
+for p, row in zip(j["points"], rows):
+    assert abs(float(row[6]) - min(p["rounds"]) / 1e6) < 1e-3 and abs(float(row[8]) - max(p["rounds"]) / 1e6) < 1e-3, (p, row)
+
 # The brick lattice on request: its own cache file, named in the table and the JSON.
 r = bench("--quiet", "--threads", "1", "--bed", "brick", "--json", out)
 assert r.returncode == 0 and "settled brick bed: 150 rods" in r.stdout and "built now" in r.stdout, r.stdout
@@ -60,7 +73,7 @@ with open(out) as f:
 
 # Bad input: usage errors (exit 2) that name the option.
 for args, word in ((["--threads", "0"], "--threads"), (["--n", "0"], "--n"), (["--seconds", "-1"], "--seconds"),
-                   (["--bed", "lattice"], "--bed")):
+                   (["--bed", "lattice"], "--bed"), (["--rounds", "0"], "--rounds")):
     r = subprocess.run([rods, "bench", "--cache", cache, *args], capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and word in r.stderr, (args, r.returncode, r.stderr)
 print("rods bench: table, JSON, cache and refusals checked")

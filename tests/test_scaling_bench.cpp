@@ -5,6 +5,8 @@
 #include "test_dir.hpp"
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <filesystem>
 
 #include "scaling_bench.hpp"
@@ -42,6 +44,7 @@ TEST_CASE("bench options out of range are refused naming the option", "[bench]")
   CHECK(with([](auto& b) { b.bond_number = -1; }) == "--bo must be >= 0");
   CHECK(with([](auto& b) { b.seconds = 0; }) == "--seconds must be in (0, 3600]");
   CHECK(with([](auto& b) { b.seconds = 4000; }) == "--seconds must be in (0, 3600]");
+  CHECK(with([](auto& b) { b.rounds = 0; }) == "--rounds must be 1..100, not 0");
   CHECK(with([](auto& b) { b.threads = {1, 0}; }) == "--threads: each count must be 1..4096, not 0");
   CHECK(with([](auto& b) { b.threads = {5000}; }) == "--threads: each count must be 1..4096, not 5000");
   // The first bad option is the one named.
@@ -78,8 +81,23 @@ TEST_CASE("the bench times each thread count on one settled bed", "[bench]") {
   CHECK(p1.efficiency == 1);
   CHECK(p2.speedup == Approx(p2.particle_steps_per_s / p1.particle_steps_per_s));
   CHECK(p2.efficiency == Approx(p2.speedup / 2));
-  // The second call finds the bed in the cache.
-  o.threads = {1};
-  CHECK_FALSE(runScalingBench(o).bed_built);
+  for (const ScalingPoint& p : r.points) CHECK(p.round_rates == std::vector<double>{p.particle_steps_per_s});
+  // Rounds: every thread count timed in each, the median round kept with every round's speed.
+  o.rounds = 3;
+  const ScalingResult rr = runScalingBench(o);
+  CHECK_FALSE(rr.bed_built);  // the second call finds the bed in the cache
+  REQUIRE(rr.points.size() == 2);
+  for (const ScalingPoint& p : rr.points) {
+    REQUIRE(p.round_rates.size() == 3);
+    std::vector<double> sorted = p.round_rates;
+    std::sort(sorted.begin(), sorted.end());
+    CHECK(p.particle_steps_per_s == sorted[1]);
+    CHECK(p.particle_steps_per_s == Approx(double(p.steps) * 40 / p.seconds));
+  }
+  CHECK(rr.points[1].speedup == Approx(rr.points[1].particle_steps_per_s / rr.points[0].particle_steps_per_s));
+  const std::string table = scalingTable(rr);
+  CHECK(table.find("rounds: min - max") != std::string::npos);
+  CHECK(table.find("(medians of 3 rounds") != std::string::npos);
+  CHECK(scalingJson(rr).find("\"rounds\": [") != std::string::npos);
   fs::remove_all(cache);
 }

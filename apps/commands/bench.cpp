@@ -19,9 +19,13 @@ class BenchCommand final : public Command {
     cmd->add_option("--threads", opt_.threads, "thread counts, comma-separated (default: 1, 2, 4, ... up to the cores)")
         ->delimiter(',')
         ->check(CLI::Range(1, 4096));
-    cmd->add_option("--seconds", opt_.seconds, "timed seconds per thread count")
+    cmd->add_option("--seconds", opt_.seconds, "timed seconds per thread count and round")
         ->capture_default_str()
         ->check(CLI::Range(0.001, 3600.0));
+    cmd->add_option("--rounds", opt_.rounds,
+                    "rounds, each timing every thread count in turn; the median is reported, with the spread")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100));
     cmd->add_option("--json", json_, "also write the results as JSON to this file");
     cmd->add_option("--cache", opt_.cache_dir, "folder of the cached beds (default: $RODS_BED_CACHE or ~/.cache/rods/beds)");
     cmd->add_option("--bed", bed_, "deposited (a settled random pile, like a real deposit) or brick (flat rods in rows)")
