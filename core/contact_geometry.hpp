@@ -93,7 +93,7 @@ struct RodRodLanes {
   using lanes::D4;
   using lanes::M4;
   using lanes::splat;
-  RodRodLanes out;
+  RodRodLanes out{};  // zeros where no lane hits: a copy never reads indeterminate values
   const double reach = ra + rb + range;  // r_v + r_e + range for either owner (a sum commutes)
   const D4 vx = lanes::loadTwoPairs(ax, bx), vy = lanes::loadTwoPairs(ay, by);
   // Each lane's edge: from q0 to q1 of the other rod.
