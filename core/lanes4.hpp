@@ -49,21 +49,18 @@ inline D4 load(const double* x) {
 }
 inline void store(double* x, D4 v) { std::memcpy(x, &v, sizeof v); }
 
+// Lanes of a (indices 0-3) and b (4-7) in the order i0..i3.
+template <int i0, int i1, int i2, int i3>
+inline D4 pick(D4 a, D4 b) {
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, i0, i1, i2, i3);
+#else
+  return __builtin_shuffle(a, b, M4{i0, i1, i2, i3});
+#endif
+}
 // {a0, b0, a1, b1} and {a2, b2, a3, b3}: two lanes' values side by side, as pairs are stored.
-inline D4 interleaveLow(D4 a, D4 b) {
-#if defined(__clang__)
-  return __builtin_shufflevector(a, b, 0, 4, 1, 5);
-#else
-  return __builtin_shuffle(a, b, M4{0, 4, 1, 5});
-#endif
-}
-inline D4 interleaveHigh(D4 a, D4 b) {
-#if defined(__clang__)
-  return __builtin_shufflevector(a, b, 2, 6, 3, 7);
-#else
-  return __builtin_shuffle(a, b, M4{2, 6, 3, 7});
-#endif
-}
+inline D4 interleaveLow(D4 a, D4 b) { return pick<0, 4, 1, 5>(a, b); }
+inline D4 interleaveHigh(D4 a, D4 b) { return pick<2, 6, 3, 7>(a, b); }
 
 // The lanes of x in the order i0..i3 (lane k of the result is lane i_k of x).
 template <int i0, int i1, int i2, int i3>
