@@ -7,6 +7,8 @@ RESULTS_DIR holds one folder per group of runs (results/README.md): GROUP/*.h5, 
 of settings STUDY/SETTING/*.h5 (results/accuracy/). For each group OUT_DIR/GROUP/ gets
   claims.md   the measures behind the paper's claims (claims_table.py), one row per (d, Bo, N)
   janssen.md  the load across lines and the walls (janssen_table.py), where /analysis/load exists
+  verdicts.md the strict verdicts on the six claims (verdicts_table.py), for a group that is a
+              grid: one N, at least 2 values of d and 2 of Bo
   figures/    the eight figures of make_all.py (figures/log.txt: what each script said), for
               the groups --figures names (default all; 1-5 MB a group)
 and each study OUT_DIR/STUDY/table.md (accuracy_table.py: every setting against the reference).
@@ -66,6 +68,20 @@ def has_load(run):
         return "analysis/load" in f
 
 
+def is_grid(runs):
+    """One N, at least two aspect ratios and two Bond numbers among the runs' /analysis attributes."""
+    import h5py
+    cells = set()
+    for run in runs:
+        with h5py.File(run, "r") as f:
+            a = f["analysis"].attrs if "analysis" in f else {}
+            if not all(k in a for k in ("aspect_ratio", "bond_number", "rods")):
+                return False
+            cells.add((float(a["aspect_ratio"]), float(a["bond_number"]), int(a["rods"])))
+    return (len({n for _, _, n in cells}) == 1 and len({d for d, _, _ in cells}) >= 2
+            and len({bo for _, bo, _ in cells}) >= 2)
+
+
 def parse_figures(argv):
     """(argv without --figures X, the groups to draw: None for all)."""
     rest, wanted = [], None
@@ -117,6 +133,9 @@ def main(argv):
         if loaded:
             write_table(out_dir, os.path.join(folder, "janssen.md"), f"{name}: the load across lines and the walls",
                         "janssen_table.py", loaded, index, failures)
+        if is_grid(runs):
+            write_table(out_dir, os.path.join(folder, "verdicts.md"), f"{name}: strict verdicts on the paper's claims",
+                        "verdicts_table.py", runs, index, failures)
         if wanted is not None and name not in wanted:
             index.append("")
             continue

@@ -3,6 +3,7 @@
 make_all.py on them, and checks the PNGs and the error for a run without /analysis.
 
 usage: /usr/bin/python3 tests/figures/check_figures.py SOURCE_DIR"""
+import math
 import os
 import subprocess
 import sys
@@ -142,24 +143,82 @@ def main():
         check(len(rows) == 4 and rows[3].startswith("| 0 | verlet | 2e-05 | 3 |") and rows[3].endswith("| none found |"),
               f"accuracy_table.py: equal analyses do not differ: {rows}")
 
+        # The strict verdicts: a grid of d = 2, 10 x Bo = 0, 1e4 x 3 seeds (N = 40) whose bulk
+        # fractions are set: 0.80, 0.60 (d = 2) and 0.70, 0.50 (d = 10) plus 0.01 per seed, so
+        # every claim-1 comparison is a difference of 0.1 or 0.2 against a seed sd of 0.01
+        # (Welch t = 0.2 / (0.01 sqrt(2/3)) = 24.5 for the Bo steps). The synthetic f(theta) =
+        # (1 + a cos 2 theta) / pi peaks at flat, so the small-d intermediate peak is "against".
+        import h5py
+        grid_phi = {(2, 0.0): 0.80, (2, 1e4): 0.60, (10, 0.0): 0.70, (10, 1e4): 0.50}
+        grid = []
+        for (d, bo), phi in grid_phi.items():
+            for seed in (1, 2, 3):
+                path = make_test_runs.write_run(os.path.join(tmp, f"grid_d{d}_bo{bo:g}_s{seed}.h5"), d, bo, seed)
+                with h5py.File(path, "r+") as f:
+                    f["analysis"].attrs["bulk_fraction"] = phi + 0.01 * (seed - 2)
+                grid.append(path)
+        rc, log = run([os.path.join(apps, "verdicts_table.py")] + grid)
+        rows = [line for line in log.splitlines() if line.startswith("| ")]
+        check(rc == 0 and "N = 40, 12 runs in 4 cells" in log, f"verdicts_table.py runs on the grid: {log[-800:]}")
+        check(any(r.startswith("| 1 | Volume fraction") and "**reproduced**" in r and "(2 for)" in r for r in rows),
+              f"verdicts_table.py: claim 1 reproduced, 2 comparisons for in each part: {rows[:3]}")
+        check(any("phi: Bo = 0 > Bo = 1e4, d = 2 |" in r and "| 24.5 |" in r and r.endswith("| for |") for r in rows),
+              f"verdicts_table.py: Welch t = 24.5 for d = 2's Bo step: {[r for r in rows if 'Bo = 0 > Bo = 1e4, d = 2' in r]}")
+        check(any("f flat: Bo = 0 > Bo = 1e4, d = 2 |" in r and r.endswith("| inf | 0 | for |") for r in rows),
+              "verdicts_table.py: seeds of no spread and different means differ for certain")
+        check(any("f(15-45) > f(0-15), d = 2, Bo = 0" in r and r.endswith("| against |") for r in rows),
+              "verdicts_table.py: a peak at flat is against the small-d intermediate peak")
+        check(any(r.startswith("| 3 |") and "**partly reproduced**" in r for r in rows),
+              "verdicts_table.py: claim 3 partly reproduced (its d = 10 part holds, its small-d part does not)")
+        with h5py.File(grid[-1], "r+") as f:  # d = 10, Bo = 1e4 now denser than d = 2, Bo = 1e4
+            f["analysis"].attrs["bulk_fraction"] = 0.95
+        for path in grid[-3:-1]:
+            with h5py.File(path, "r+") as f:
+                f["analysis"].attrs["bulk_fraction"] = 0.95 + 0.001 * len(path)
+        rc, log = run([os.path.join(apps, "verdicts_table.py")] + grid)
+        rows = [line for line in log.splitlines() if line.startswith("| ")]
+        check(any("phi: d = 2 > d = 10, Bo = 1e4 |" in r and r.endswith("| against |") for r in rows)
+              and any(r.startswith("| 1 |") and "**partly reproduced**" in r for r in rows),
+              f"verdicts_table.py: a reversed pair is against and claim 1 only partly reproduced: {rows[:3]}")
+        rc, log = run([os.path.join(apps, "verdicts_table.py")] + grid[:3] + grid[6:])  # d = 2, Bo = 1e4 left out
+        rows = [line for line in log.splitlines() if line.startswith("| ")]
+        check(any("phi: Bo = 0 > Bo = 1e4, d = 2 |" in r and r.endswith("| untested |") for r in rows),
+              "verdicts_table.py: a missing cell leaves its comparisons untested")
+        rc, log = run([os.path.join(apps, "verdicts_table.py")] + grid + [runs[-1]])
+        check(rc == 1 and "sizes N" in log and "40" in log and "80" in log,
+              f"verdicts_table.py refuses runs of two N: {log[-300:]}")
+        sys.path.insert(0, apps)
+        import verdicts_table
+        t, p = verdicts_table.one_sample([1.0, 2.0, 3.0], 0.0)
+        check(abs(t - 2 * math.sqrt(3)) < 1e-12 and abs(p - (1 - t / math.sqrt(2 + t * t))) < 1e-9,
+              f"one-sample t-test of [1, 2, 3] against 0: t = 2 sqrt 3, p = 1 - t / sqrt(2 + t^2) (dof 2): {t}, {p}")
+
         # The one command behind docs/results.md: a group of runs and a study of two settings.
         import shutil
         results = os.path.join(tmp, "results")
         os.makedirs(os.path.join(results, "grid"))
         for r in runs:
             shutil.copy(r, os.path.join(results, "grid"))
+        os.makedirs(os.path.join(results, "paper"))
+        for r in grid:
+            shutil.copy(r, os.path.join(results, "paper"))
         for path in accuracy[:6]:  # gear 5e-6 and verlet 2e-5
             setting = os.path.join(results, "study", "_".join(os.path.basename(path).split("_")[1:3]))
             os.makedirs(setting, exist_ok=True)
             shutil.copy(path, setting)
         report = os.path.join(tmp, "report")
         rc, log = run([os.path.join(apps, "results_report.py"), results, report, "--figures", "grid"])
-        check(rc == 0 and "3 groups, 1 studies, 0 failures" in log, f"results_report.py runs: {log[-800:]}")
+        check(rc == 0 and "4 groups, 1 studies, 0 failures" in log, f"results_report.py runs: {log[-800:]}")
         with open(os.path.join(report, "grid", "claims.md")) as f:
             rows = [line for line in f.read().splitlines() if line.startswith("| ")]
         check(len(rows) == 5 and any(r.startswith("| 2 | 0 | 40 | 2 |") for r in rows),
               f"results_report.py: grid/claims.md holds claims_table.py's header and 4 rows: {rows}")
         check(os.path.isfile(os.path.join(report, "grid", "janssen.md")), "results_report.py: grid/janssen.md")
+        check(not os.path.exists(os.path.join(report, "grid", "verdicts.md")),
+              "results_report.py: no verdicts for a group of several N")
+        verdicts = os.path.join(report, "paper", "verdicts.md")
+        check(os.path.isfile(verdicts) and "N = 40, 12 runs in 4 cells" in open(verdicts).read(),
+              "results_report.py: paper/verdicts.md for a grid (one N, 2 d x 2 Bo)")
         for png in ALL_PNGS:
             check(valid_png(os.path.join(report, "grid", "figures", png)), f"results_report.py draws grid/{png}")
         check(not os.path.exists(os.path.join(report, "study", "gear_5e-06", "figures")),
