@@ -1,7 +1,8 @@
-// Steps a saved bed on one thread and prints its state hash: the program that callgrind profiles
-// for bench/README.md's instruction counts (instructions per step = (run with S steps - run with
-// 0 steps) / S, so loading the bed cancels out), and the stepper's bytes per rod by part.
-// Usage: step_bed BED.bin STEPS
+// Steps a saved bed (on one thread unless told) and prints its state hash: the program that
+// callgrind profiles for bench/README.md's instruction counts (instructions per step = (run with S
+// steps - run with 0 steps) / S, so loading the bed cancels out; with THREADS > 1 callgrind counts
+// every thread's, the work the bands add), and the stepper's bytes per rod by part.
+// Usage: step_bed BED.bin STEPS [THREADS]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -12,8 +13,14 @@
 #include "world_archive.hpp"
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: step_bed BED.bin STEPS (a bed from bench/beds, e.g. pile_n6000_d5_bo0_mu0.5_v2.bin)\n");
+  if (argc != 3 && argc != 4) {
+    std::fprintf(stderr, "usage: step_bed BED.bin STEPS [THREADS] (a bed from bench/beds, e.g. "
+                         "pile_n6000_d5_bo0_mu0.5_v2.bin; THREADS default 1)\n");
+    return 2;
+  }
+  const long threads = argc == 4 ? std::strtol(argv[3], nullptr, 10) : 1;
+  if (threads < 1 || threads > 4096) {
+    std::fprintf(stderr, "step_bed: THREADS must be 1-4096, got %s\n", argv[3]);
     return 2;
   }
   const long steps = std::strtol(argv[2], nullptr, 10);
@@ -29,7 +36,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   rods::GraphOptions options;
-  options.threads = 1;
+  options.threads = static_cast<int>(threads);
   options.forces_on_request = true;  // as a deposition steps: forces kept only for its output steps
   rods::GraphStepper stepper(bed.world, options, bed.contacts);
   stepper.run(steps);

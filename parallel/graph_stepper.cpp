@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -441,6 +442,12 @@ void GraphStepper::Impl::predict(int b) {
       predictRange<Integrator>(p.y, begin, end);
       predictRange<Integrator>(p.th, begin, end);
     });
+    // The band whose rows hold the lower edge of particle i's grown box (grow(box).y0).
+    auto nextBand = [&](std::int32_t i, double box_y0) {
+      const int nb = layout.bandOfY(box_y0 - 0.5 * skin);
+      next_band[i] = nb;
+      if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
+    };
     // After the geometry: the checks that stop the step, and the particle's next band.
     auto place = [&](std::int32_t i, const Aabb& box) {
       const double cx = p.x[0][i], cy = p.y[0][i];
@@ -456,9 +463,7 @@ void GraphStepper::Impl::predict(int b) {
       // Outside the domain the cells clamp (still correct) but the bands lose their balance.
       band.left_domain |= !in_domain;
       if (one_band) return;  // next_band is 0 for every particle, set when the band was made
-      const int nb = layout.bandOfY(grow(box).y0);
-      next_band[i] = nb;
-      if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
+      nextBand(i, box.y0);
     };
     std::size_t s = s0;
     if (geometry.rods_only) {  // four rods at a time, the same operations per lane
@@ -500,7 +505,11 @@ void GraphStepper::Impl::predict(int b) {
         if (has_box)
           to_check |= (cx < lanes::splat(box_limits.x0)) | (cx > lanes::splat(box_limits.x1)) |
                       (cy < lanes::splat(box_limits.y0));
-        if (one_band && !lanes::any(to_check)) continue;  // the usual case: nothing to record
+        if (!lanes::any(to_check)) {  // the usual case: in the domain and the box, so only the band
+          if (one_band) continue;
+          for (int k = 0; k < 4; ++k) nextBand(i[k], box.y0[k]);
+          continue;
+        }
         for (int k = 0; k < 4; ++k) place(i[k], Aabb{box.x0[k], box.y0[k], box.x1[k], box.y1[k]});
       }
       for (int k = 0; k < 4; ++k) max_move = std::max(max_move, most[k]);  // max is exact in any order
@@ -686,16 +695,15 @@ void GraphStepper::Impl::gather(int b) {
     const std::int32_t* v = above ? above->low_ref.data() + above->low_start[s] : nullptr;
     const std::int32_t* v_end = above ? above->low_ref.data() + above->low_start[s + 1] : nullptr;
     double fx = 0.0, fy = 0.0, tau = 0.0;
+    // Without a branch on which end the particle is (it mispredicts): b adds -f, which is exactly
+    // subtracting f, and takes tau_b, stored right after tau_a.
+    static_assert(offsetof(ContactForce, tau_b) == offsetof(ContactForce, tau_a) + sizeof(double));
     auto add = [&](const ContactForce& c, std::int32_t ref) {
-      if ((ref & 1) == 0) {
-        fx += c.fx;
-        fy += c.fy;
-        tau += c.tau_a;
-      } else {
-        fx -= c.fx;
-        fy -= c.fy;
-        tau += c.tau_b;
-      }
+      const int end = ref & 1;
+      const double sign = end == 0 ? 1.0 : -1.0;
+      fx += sign * c.fx;
+      fy += sign * c.fy;
+      tau += (&c.tau_a)[end];
     };
     const std::size_t touching = (u_end - u) + (v_end - v);
     while (v != v_end) {
