@@ -46,7 +46,7 @@ struct Band {
   int row0 = 0, row1 = 0;
   std::vector<std::int32_t> owned;       // particles owned at the start of the step (ascending)
   std::vector<std::int32_t> owned_next;  // particles owned after predict (ascending)
-  std::vector<std::int32_t> far_movers;  // moved by more than one band in this step's predict
+  std::vector<std::int32_t> far_movers;  // moved by more than one band (assignNextBands)
   std::vector<std::int32_t> members;     // walls + owned_next of this band and the one below
   CellPairFinder finder;
   std::vector<std::uint64_t> pairs;
@@ -104,7 +104,7 @@ struct GraphStepper::Impl {
   bool pairs_current = false;          // the bands' pairs hold for the particles as they are
   bool find_pairs = true;              // this step's decision, taken once every predict is done
   std::uint64_t pair_findings = 0;
-  std::vector<std::int32_t> next_band;  // predict's band for each particle (used when pairs are found)
+  std::vector<std::int32_t> next_band;  // each particle's band after predict, on steps that find pairs
   std::vector<double> ref_x, ref_y, ref_th;  // each particle's pose when its pairs were found
   std::vector<double> vertex_reach;     // per shape: the farthest vertex from the centre
   // The springs by owner particle (its mobile end), for the steps that find pairs: contacts may
@@ -147,6 +147,19 @@ struct GraphStepper::Impl {
     const double g = 0.5 * skin;
     return Aabb{b.x0 - g, b.y0 - g, b.x1 + g, b.y1 + g};
   }
+  bool inDomain(const Aabb& box) const {
+    return box.y1 <= domain.y1 && box.y0 >= domain.y0 && box.x0 >= domain.x0 && box.x1 <= domain.x1;
+  }
+  // Predict's check of particle i and its box: not finite, or its centre outside the walls' box.
+  bool badAfterPredict(std::int32_t i, const Aabb& box) const {
+    const ParticleStore& p = w.particles;
+    const double cx = p.x[0][i], cy = p.y[0][i];
+    // Inside the (finite) domain means finite too: the four isfinite tests only for the rest.
+    const bool finite = inDomain(box) || (std::isfinite(box.x0) && std::isfinite(box.y0) &&
+                                          std::isfinite(box.x1) && std::isfinite(box.y1));
+    return !finite || (has_box && (cx < box_limits.x0 || cx > box_limits.x1 || cy < box_limits.y0));
+  }
+  void assignNextBands();
   void importSprings();
   template <class ForEachContact>
   void bucketSprings(ForEachContact&& each);
@@ -334,6 +347,7 @@ void GraphStepper::Impl::decidePairFinding() {
   // A hair below skin / 2, so that rounding in the boxes cannot matter.
   find_pairs = !pairs_current || !(moved < 0.5 * skin * (1.0 - 1e-9));
   if (find_pairs) ++pair_findings;
+  if (find_pairs && !oneBand()) assignNextBands();
   pairs_current = true;
   // The bands still hold the last step's contacts, with the springs its force pass left.
   springs_indexed = find_pairs && features.friction && (springs_from_merged || !oneBand());
@@ -347,6 +361,24 @@ void GraphStepper::Impl::decidePairFinding() {
     std::vector<std::int32_t>().swap(spring_begin);
     std::vector<std::int32_t>().swap(spring_count);
     std::vector<SpringRecord>().swap(owned_springs);
+  }
+}
+
+// A step that finds pairs again, with more than one band: each particle's band is the one whose
+// rows hold the lower edge of its grown box (predict's box, boxOf with the detection range), and
+// those that moved by more than one band are listed for bin(). A particle that predict found bad
+// stays in its band (the step reports it). Serial: it runs about once in a hundred steps or less.
+void GraphStepper::Impl::assignNextBands() {
+  const double range = w.params.detectionRange();
+  for (int b = 0; b < static_cast<int>(bands.size()); ++b) {
+    Band& band = bands[b];
+    band.far_movers.clear();
+    for (const std::int32_t i : band.owned) {
+      const Aabb box = geometry.boxOf(w, i, range);
+      const int nb = badAfterPredict(i, box) ? b : layout.bandOfY(grow(box).y0);
+      next_band[i] = nb;
+      if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
+    }
   }
 }
 
@@ -428,11 +460,9 @@ void GraphStepper::Impl::predict(int b) {
   Band& band = bands[b];
   ParticleStore& p = w.particles;
   const double range = w.params.detectionRange();
-  band.far_movers.clear();
   band.bad_particle = -1;
   band.left_domain = false;
   double max_move = 0.0;
-  const bool one_band = oneBand();
   // In chunks that stay in cache between the integrator's pass and the per-particle pass.
   constexpr std::size_t kChunk = 256;
   for (std::size_t s0 = 0; s0 < band.owned.size(); s0 += kChunk) {
@@ -442,28 +472,15 @@ void GraphStepper::Impl::predict(int b) {
       predictRange<Integrator>(p.y, begin, end);
       predictRange<Integrator>(p.th, begin, end);
     });
-    // The band whose rows hold the lower edge of particle i's grown box (grow(box).y0).
-    auto nextBand = [&](std::int32_t i, double box_y0) {
-      const int nb = layout.bandOfY(box_y0 - 0.5 * skin);
-      next_band[i] = nb;
-      if (nb < b - 1 || nb > b + 1) band.far_movers.push_back(i);
-    };
-    // After the geometry: the checks that stop the step, and the particle's next band.
+    // After the geometry: the checks that stop the step. (The next band of each particle is
+    // assigned only on the steps that find pairs, assignNextBands.)
     auto place = [&](std::int32_t i, const Aabb& box) {
-      const double cx = p.x[0][i], cy = p.y[0][i];
-      // Inside the (finite) domain means finite too: the four isfinite tests only for the rest.
-      const bool in_domain = box.y1 <= domain.y1 && box.y0 >= domain.y0 && box.x0 >= domain.x0 && box.x1 <= domain.x1;
-      const bool finite = in_domain || (std::isfinite(box.x0) && std::isfinite(box.y0) &&
-                                        std::isfinite(box.x1) && std::isfinite(box.y1));
-      if (!finite || (has_box && (cx < box_limits.x0 || cx > box_limits.x1 || cy < box_limits.y0))) {
+      if (badAfterPredict(i, box)) {
         if (band.bad_particle < 0) band.bad_particle = i;
-        next_band[i] = b;  // keep the bookkeeping consistent; the step reports the error
         return;
       }
       // Outside the domain the cells clamp (still correct) but the bands lose their balance.
-      band.left_domain |= !in_domain;
-      if (one_band) return;  // next_band is 0 for every particle, set when the band was made
-      nextBand(i, box.y0);
+      band.left_domain |= !inDomain(box);
     };
     std::size_t s = s0;
     if (geometry.rods_only) {  // four rods at a time, the same operations per lane
@@ -505,11 +522,7 @@ void GraphStepper::Impl::predict(int b) {
         if (has_box)
           to_check |= (cx < lanes::splat(box_limits.x0)) | (cx > lanes::splat(box_limits.x1)) |
                       (cy < lanes::splat(box_limits.y0));
-        if (!lanes::any(to_check)) {  // the usual case: in the domain and the box, so only the band
-          if (one_band) continue;
-          for (int k = 0; k < 4; ++k) nextBand(i[k], box.y0[k]);
-          continue;
-        }
+        if (!lanes::any(to_check)) continue;  // the usual case: nothing to record
         for (int k = 0; k < 4; ++k) place(i[k], Aabb{box.x0[k], box.y0[k], box.x1[k], box.y1[k]});
       }
       for (int k = 0; k < 4; ++k) max_move = std::max(max_move, most[k]);  // max is exact in any order
