@@ -229,23 +229,26 @@ inline laws::BodyMotion bodyMotion(const ParticleStore& p, int i, double inv_dt)
 }
 
 // Evaluates the contact law on contacts [begin, end), contact k's force into forces[k] (a Contact
-// list passes itself as both).
-template <class Law, class Record, class ForceRecord>
+// list passes itself as both). With kCohesion the cohesive attraction is added in the same lanes,
+// with applyCohesion's operations after the law's, so the forces are bit for bit those of
+// evaluateForces then applyCohesion (the serial stepper's order).
+template <bool kCohesion = false, class Law, class Record, class ForceRecord>
 void evaluateForces(const World& w, const Law& law, Record* contacts, ForceRecord* forces, std::size_t begin,
                     std::size_t end) {
   const ParticleStore& p = w.particles;
   const double dt = w.params.dt;
   const double inv_dt = 1.0 / dt;
-  const laws::ConstantCohesion no_cohesion{0.0, 0.0, dt};  // unused: kCohesion is false
+  const laws::ConstantCohesion cohesion{w.params.cohesion_force, w.params.cohesion_range, dt};
   std::size_t k = begin;
   for (; k + 4 <= end; k += 4)
-    laws::applyToFourContacts<false>(law, no_cohesion, p, inv_dt, dt, contacts + k, forces + k);
+    laws::applyToFourContacts<kCohesion>(law, cohesion, p, inv_dt, dt, contacts + k, forces + k);
   for (; k < end; ++k) {
     ContactState& c = contacts[k];
     const int a = c.a, b = c.b;
     const laws::BodyMotion ma = bodyMotion(p, a, inv_dt), mb = bodyMotion(p, b, inv_dt);
     const double m_eff = 1.0 / (p.inv_mass[a] + p.inv_mass[b]);
     law.apply(c, forces[k], ma, mb, m_eff, dt);
+    if constexpr (kCohesion) laws::addCohesion(c, forces[k], cohesion, ma, mb);
   }
 }
 template <class Law>

@@ -177,7 +177,6 @@ struct GraphStepper::Impl {
   void springs(int b);
   template <class Tangential, bool kCohesion>
   void force(int b, const laws::ContactLaw<Tangential>& law);
-  void cohesion(int b);
   void gather(int b);
   template <class Integrator>
   void correct(int b, const Integrator& integrator);
@@ -688,12 +687,7 @@ void GraphStepper::Impl::force(int b, const laws::ContactLaw<Tangential>& law) {
     forceAndGather<kCohesion>(w, law, band.contacts.data(), n, forces_kept ? band.forces.data() : nullptr);
     return;
   }
-  evaluateForces(w, law, band.contacts.data(), band.forces.data(), 0, n);
-}
-
-void GraphStepper::Impl::cohesion(int b) {
-  Band& band = bands[b];
-  applyCohesion(w, band.contacts.data(), band.forces.data(), 0, band.contacts.size());
+  evaluateForces<kCohesion>(w, law, band.contacts.data(), band.forces.data(), 0, n);
 }
 
 void GraphStepper::Impl::gather(int b) {
@@ -814,15 +808,7 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
     const int f = add(tag("force", b), [this, b, law] { force<Tangential, kCohesion>(b, law); });
     edge(prev, f);
     prev = f;
-    if (oneBand()) {  // the force node did the cohesion and the gather too
-      last_force[b] = prev;
-      continue;
-    }
-    if constexpr (kCohesion) {
-      const int c = add(tag("cohesion", b), [this, b] { cohesion(b); });
-      edge(prev, c);
-      prev = c;
-    }
+    // The force node does the cohesion too (in the law's lanes), and with one band the gather.
     last_force[b] = prev;
   }
   if (!oneBand())

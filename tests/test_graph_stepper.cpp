@@ -211,10 +211,11 @@ TEST_CASE("the graph leaves out what the scene does not need", "[graph][pruning]
     for (const char* e : extra) s.insert(e);
     return s;
   };
+  // Cohesion is evaluated in the force node's lanes (no node of its own): the same nodes with it.
   CHECK(names(0, 0, false) == base);
-  CHECK(names(1e3, 0, false) == with({"cohesion"}));
+  CHECK(names(1e3, 0, false) == base);
   CHECK(names(0, 0.5, false) == with({"springs"}));
-  CHECK(names(1e3, 0.5, true) == with({"cohesion", "springs", "analysis"}));
+  CHECK(names(1e3, 0.5, true) == with({"springs", "analysis"}));
   CHECK(names(0, 0, true) == with({"analysis"}));
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // The contact law composed at compile time: Hertz normal repulsion with damping plus a tangential
 // part (CundallStrack or NoFriction, whose branch is removed by if constexpr). Cohesion is its own
-// kernel (applyCohesion), run only when the scene has it, so the step graph can leave it out.
+// kernel (applyCohesion, the serial stepper's pass), run only when the scene has it; the step
+// graph adds it in the law's lanes (evaluateForces<true>, laws::applyToFourContacts).
 #include "../contact.hpp"
 #include "../params.hpp"
 #include "../vec2.hpp"
