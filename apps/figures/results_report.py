@@ -71,13 +71,16 @@ def has_load(run):
 def is_grid(runs):
     """One N, at least two aspect ratios and two Bond numbers among the runs' /analysis attributes."""
     import h5py
+    sys.path.insert(0, HERE)
+    import run_schema as rs
+    keys = (rs.ANALYSIS_ASPECT_RATIO, rs.ANALYSIS_BOND_NUMBER, rs.ANALYSIS_RODS)
     cells = set()
     for run in runs:
         with h5py.File(run, "r") as f:
-            a = f["analysis"].attrs if "analysis" in f else {}
-            if not all(k in a for k in ("aspect_ratio", "bond_number", "rods")):
+            a = f[rs.ANALYSIS].attrs if rs.ANALYSIS in f else {}
+            if not all(k in a for k in keys):
                 return False
-            cells.add((float(a["aspect_ratio"]), float(a["bond_number"]), int(a["rods"])))
+            cells.add((float(a[keys[0]]), float(a[keys[1]]), int(a[keys[2]])))
     return (len({n for _, _, n in cells}) == 1 and len({d for d, _, _ in cells}) >= 2
             and len({bo for _, bo, _ in cells}) >= 2)
 
