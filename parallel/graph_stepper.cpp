@@ -703,7 +703,8 @@ void GraphStepper::Impl::gather(int b) {
     const std::int32_t* v_end = above ? above->low_ref.data() + above->low_start[s + 1] : nullptr;
     double fx = 0.0, fy = 0.0, tau = 0.0;
     // Without a branch on which end the particle is (it mispredicts): b adds -f, which is exactly
-    // subtracting f, and takes tau_b, stored right after tau_a.
+    // subtracting f, and takes tau_b, stored right after tau_a. (A ?: or a two-element copy of the
+    // torques compiled to 7-30 % more instructions in the gather.)
     static_assert(offsetof(ContactForce, tau_b) == offsetof(ContactForce, tau_a) + sizeof(double));
     auto add = [&](const ContactForce& c, std::int32_t ref) {
       const int end = ref & 1;
@@ -790,7 +791,7 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   bodies.clear();
   graph = std::make_unique<tbb::flow::graph>();
   start = std::make_unique<tbb::flow::broadcast_node<tbb::flow::continue_msg>>(*graph);
-  std::vector<int> pred(B), binn(B), bp(B), np(B), last_force(B), gat(B), cor(B);
+  std::vector<int> pred(B), binn(B), bp(B), np(B), frc(B), gat(B), cor(B);
   auto tag = [](const char* stage, int b) { return std::string(stage) + "/" + std::to_string(b); };
   for (int b = 0; b < B; ++b) pred[b] = add(tag("predict", b), [this, b] { predict<Integrator>(b); });
   // Every predict done: particles may cross bands, and the pairs may need finding.
@@ -805,11 +806,9 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
       edge(prev, s);
       prev = s;
     }
-    const int f = add(tag("force", b), [this, b, law] { force<Tangential, kCohesion>(b, law); });
-    edge(prev, f);
-    prev = f;
     // The force node does the cohesion too (in the law's lanes), and with one band the gather.
-    last_force[b] = prev;
+    frc[b] = add(tag("force", b), [this, b, law] { force<Tangential, kCohesion>(b, law); });
+    edge(prev, frc[b]);
   }
   if (!oneBand())
     for (int b = 0; b < B; ++b) gat[b] = add(tag("gather", b), [this, b] { gather(b); });
@@ -822,11 +821,11 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
     if (b > 0) edge(binn[b - 1], bp[b]);  // the band below's particles reach into b
     edge(bp[b], np[b]);
     if (oneBand()) {
-      edge(last_force[b], cor[b]);
+      edge(frc[b], cor[b]);
       continue;
     }
-    edge(last_force[b], gat[b]);
-    if (b + 1 < B) edge(last_force[b + 1], gat[b]);  // contacts above b hold b's too
+    edge(frc[b], gat[b]);
+    if (b + 1 < B) edge(frc[b + 1], gat[b]);  // contacts above b hold b's too
     edge(gat[b], cor[b]);
   }
   if (opt.analysis)

@@ -201,6 +201,12 @@ def build_claims(cells):
         parts.append((name, c))
         return c
 
+    def smaller_at_top(name, key, label):
+        """A part claiming key at Bo = 0 > key at the largest Bo, at every d."""
+        c = part(name)
+        for d in ds:
+            c.greater(key, (d, 0.0), (d, top), f"{label}: Bo = 0 > Bo = {b(top)}, d = {d:g}")
+
     parts = []
     c = part("falls with d at every Bo")
     for bo in bos:
@@ -236,9 +242,7 @@ def build_claims(cells):
                    "rising Bo flattens f, standing likely", parts))
 
     parts = []
-    c = part(f"the maximum of Q near r = d weakens from Bo = 0 to {b(top)}")
-    for d in ds:
-        c.greater("q_near_d", (d, 0.0), (d, top), f"Q max near r = d: Bo = 0 > Bo = {b(top)}, d = {d:g}")
+    smaller_at_top(f"the maximum of Q near r = d weakens from Bo = 0 to {b(top)}", "q_near_d", "Q max near r = d")
     c = part(f"d = 5, Bo = {b(top)}: a peak at contact and one near r = d survive")
     c.above("q_first", (5.0, top), 0.0, f"Q first max > 0, d = 5, Bo = {b(top)}")
     c.above("q_near_d", (5.0, top), 0.0, f"Q max near r = d > 0, d = 5, Bo = {b(top)}")
@@ -249,27 +253,19 @@ def build_claims(cells):
     c = part("Bo = 0: principal directions mostly vertical (share within 30 deg above isotropic 1/3)")
     for d in ds:
         c.above("p_vertical", (d, 0.0), 1.0 / 3.0, f"P(vertical) > 1/3, d = {d:g}, Bo = 0")
-    c = part(f"Bo = {b(top)}: more uniform than at Bo = 0")
-    for d in ds:
-        c.greater("p_vertical", (d, 0.0), (d, top), f"P(vertical): Bo = 0 > Bo = {b(top)}, d = {d:g}")
+    smaller_at_top(f"Bo = {b(top)}: more uniform than at Bo = 0", "p_vertical", "P(vertical)")
     claims.append(("5", "Bo = 0: principal stress mostly vertical; strong cohesion: more uniform", parts))
 
     parts = []
-    c = part(f"RVE pressure: sigma_m smaller at Bo = {b(top)}")
-    for d in ds:
-        c.greater("rve_sigma_m", (d, 0.0), (d, top), f"RVE sigma_m: Bo = 0 > Bo = {b(top)}, d = {d:g}")
-    c = part(f"RVE pressure: h_s smaller at Bo = {b(top)}")
-    for d in ds:
-        c.greater("rve_h_s", (d, 0.0), (d, top), f"RVE h_s/W: Bo = 0 > Bo = {b(top)}, d = {d:g}")
-    c = part(f"model-free: RVE pressure 1-2 W below the surface smaller at Bo = {b(top)}")
-    for d in ds:
-        c.greater("p_1_2", (d, 0.0), (d, top), f"RVE pressure at 1-2 W: Bo = 0 > Bo = {b(top)}, d = {d:g}")
-    c = part(f"{BEYOND}: the vertical load's fitted sigma_m smaller at Bo = {b(top)}")
-    for d in ds:
-        c.greater("load_sigma_m", (d, 0.0), (d, top), f"load sigma_m: Bo = 0 > Bo = {b(top)}, d = {d:g}")
-    c = part(f"{BEYOND}: the vertical load's fitted h_s smaller at Bo = {b(top)}")
-    for d in ds:
-        c.greater("load_h_s", (d, 0.0), (d, top), f"load h_s/W: Bo = 0 > Bo = {b(top)}, d = {d:g}")
+    for name, key, label in ((f"RVE pressure: sigma_m smaller at Bo = {b(top)}", "rve_sigma_m", "RVE sigma_m"),
+                             (f"RVE pressure: h_s smaller at Bo = {b(top)}", "rve_h_s", "RVE h_s/W"),
+                             (f"model-free: RVE pressure 1-2 W below the surface smaller at Bo = {b(top)}", "p_1_2",
+                              "RVE pressure at 1-2 W"),
+                             (f"{BEYOND}: the vertical load's fitted sigma_m smaller at Bo = {b(top)}", "load_sigma_m",
+                              "load sigma_m"),
+                             (f"{BEYOND}: the vertical load's fitted h_s smaller at Bo = {b(top)}", "load_h_s",
+                              "load h_s/W")):
+        smaller_at_top(name, key, label)
     claims.append(("6", "Pressure saturates faster under cohesion (smaller h_s and sigma_m)", parts))
     return claims
 
