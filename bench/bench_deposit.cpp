@@ -58,7 +58,8 @@ void BM_Deposit(benchmark::State& state) {
   w.step = static_cast<std::uint64_t>((n + 1000) / f.rate / w.params.dt);
   w.time = double(w.step) * w.params.dt;
   GraphOptions o;
-  o.threads = 1;
+  o.threads = 1;  // RODS_BENCH_THREADS: the same cases on more threads
+  if (const char* t = std::getenv("RODS_BENCH_THREADS")) o.threads = std::atoi(t);
   if (const char* k = std::getenv("RODS_BENCH_SKIN")) o.skin = std::atof(k);
   GraphStepper stepper(w, o, std::move(start.contacts));
   const auto feedAndStep = [&] {

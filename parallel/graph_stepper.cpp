@@ -6,9 +6,11 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -130,12 +132,35 @@ struct GraphStepper::Impl {
   char start_token = 0;
   int laid_out_for = -1;
   bool relayout_wanted = false;
+  // Cache affinity (several bands): a band's particle state stays on one core. The predict
+  // nodes, and the gather nodes behind the `forced` join, are interchangeable: each claims one
+  // band, preferring its thread's home band (the one it last predicted or gathered), so that a
+  // band is predicted, gathered and corrected on one core, step after step. Which thread does a
+  // band's work does not change its results.
+  struct BandClaims {
+    std::unique_ptr<std::atomic<bool>[]> taken;  // per band, this step
+    void reset(std::size_t bands) {
+      taken = std::make_unique<std::atomic<bool>[]>(bands);
+      clear(bands);
+    }
+    void clear(std::size_t bands) {  // before every step
+      for (std::size_t b = 0; b < bands; ++b) taken[b].store(false, std::memory_order_relaxed);
+    }
+  };
+  BandClaims predict_claims, gather_claims;
+  std::unique_ptr<std::atomic<int>[]> home_band;  // per arena slot (atomic: slots change threads)
+  int home_slots = 0;
+  std::vector<int> gathered_band;  // gather node k's band this step (its correct and analysis use it)
+  int claimBand(BandClaims& claims);
 
   Impl(World& world, const GraphOptions& o, int threads) : w(world), opt(o) {
     if (threads > tbb::info::default_concurrency())
       allow_oversubscription = std::make_unique<tbb::global_control>(
           tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     arena.initialize(threads);
+    home_slots = threads;
+    home_band = std::make_unique<std::atomic<int>[]>(static_cast<std::size_t>(threads));
+    for (int k = 0; k < threads; ++k) home_band[k].store(-1, std::memory_order_relaxed);
   }
 
   // ---- layout and ownership -------------------------------------------------------------
@@ -540,6 +565,21 @@ void GraphStepper::Impl::predict(int b) {
   band.max_move = std::isfinite(max_move) ? max_move : INFINITY;
 }
 
+int GraphStepper::Impl::claimBand(BandClaims& claims) {
+  const int bands_n = static_cast<int>(bands.size());
+  const int slot = tbb::this_task_arena::current_thread_index();
+  const bool has_slot = slot >= 0 && slot < home_slots;
+  int b = has_slot ? home_band[slot].load(std::memory_order_relaxed) : -1;
+  if (b < 0 || b >= bands_n || claims.taken[b].exchange(true)) {
+    // As many claiming nodes as bands, each taking one: a band is always left for this node.
+    for (b = 0; b < bands_n; ++b)
+      if (!claims.taken[b].load(std::memory_order_relaxed) && !claims.taken[b].exchange(true)) break;
+    if (b == bands_n) throw std::logic_error("graph stepper: more claiming nodes than bands");
+  }
+  if (has_slot) home_band[slot].store(b, std::memory_order_relaxed);
+  return b;
+}
+
 void GraphStepper::Impl::bin(int b) {
   Band& band = bands[b];
   if (!find_pairs) {  // the pairs are kept, and with them who owns what
@@ -793,7 +833,11 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   start = std::make_unique<tbb::flow::broadcast_node<tbb::flow::continue_msg>>(*graph);
   std::vector<int> pred(B), binn(B), bp(B), np(B), frc(B), gat(B), cor(B);
   auto tag = [](const char* stage, int b) { return std::string(stage) + "/" + std::to_string(b); };
-  for (int b = 0; b < B; ++b) pred[b] = add(tag("predict", b), [this, b] { predict<Integrator>(b); });
+  predict_claims.reset(static_cast<std::size_t>(B));
+  gather_claims.reset(static_cast<std::size_t>(B));
+  gathered_band.assign(static_cast<std::size_t>(B), 0);
+  for (int b = 0; b < B; ++b)  // several bands: node b predicts the band it claims
+    pred[b] = add(tag("predict", b), [this, b] { predict<Integrator>(oneBand() ? b : claimBand(predict_claims)); });
   // Every predict done: particles may cross bands, and the pairs may need finding.
   const int predicted = add("predicted", [this] { decidePairFinding(); });
   for (int b = 0; b < B; ++b) binn[b] = add(tag("bin", b), [this, b] { bin(b); });
@@ -810,9 +854,19 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
     frc[b] = add(tag("force", b), [this, b, law] { force<Tangential, kCohesion>(b, law); });
     edge(prev, frc[b]);
   }
-  if (!oneBand())
-    for (int b = 0; b < B; ++b) gat[b] = add(tag("gather", b), [this, b] { gather(b); });
-  for (int b = 0; b < B; ++b) cor[b] = add(tag("correct", b), [this, b, integrator] { correct(b, integrator); });
+  // Several bands: every force done, gather node k claims a band (its particles' contacts are in
+  // that band's list and the one above); correct/k and analysis/k take the same band.
+  int forced = -1;
+  if (!oneBand()) {
+    forced = add("forced", [] {});
+    for (int k = 0; k < B; ++k)
+      gat[k] = add(tag("gather", k), [this, k] {
+        gathered_band[k] = claimBand(gather_claims);
+        gather(gathered_band[k]);
+      });
+  }
+  for (int k = 0; k < B; ++k)
+    cor[k] = add(tag("correct", k), [this, k, integrator] { correct(oneBand() ? k : gathered_band[k], integrator); });
   for (int b = 0; b < B; ++b) {
     edgeFromStart(pred[b]);
     edge(pred[b], predicted);
@@ -824,12 +878,13 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
       edge(frc[b], cor[b]);
       continue;
     }
-    edge(frc[b], gat[b]);
-    if (b + 1 < B) edge(frc[b + 1], gat[b]);  // contacts above b hold b's too
+    edge(frc[b], forced);  // a band's gather reads its own and the upper band's forces
+    edge(forced, gat[b]);
     edge(gat[b], cor[b]);
   }
   if (opt.analysis)
-    for (int b = 0; b < B; ++b) edge(cor[b], add(tag("analysis", b), [this, b] { analysis(b); }));
+    for (int k = 0; k < B; ++k)
+      edge(cor[k], add(tag("analysis", k), [this, k] { analysis(oneBand() ? k : gathered_band[k]); }));
   tokens = std::make_unique<char[]>(nodes.size());
 }
 
@@ -936,6 +991,8 @@ void GraphStepper::step() {
   m.forces_kept = !m.opt.forces_on_request || !m.oneBand() || m.keep_next;
   m.keep_next = false;
   if (!m.forces_kept) std::vector<ContactForce>().swap(m.bands[0].forces);
+  m.predict_claims.clear(m.bands.size());
+  m.gather_claims.clear(m.bands.size());
   m.arena.execute([&] {
 #ifdef RODS_TSAN
     __tsan_release(&m.start_token);

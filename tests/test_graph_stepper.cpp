@@ -204,8 +204,9 @@ TEST_CASE("the graph leaves out what the scene does not need", "[graph][pruning]
     GraphStepper g(w, o);
     return stages(g);
   };
+  // Two bands: the gathers wait for every force (`forced`), so that any gather node can take any band.
   const std::set<std::string> base{"predict", "predicted", "bin", "broadphase", "narrowphase",
-                                   "force", "gather", "correct"};
+                                   "force", "forced", "gather", "correct"};
   auto with = [&](std::initializer_list<const char*> extra) {
     std::set<std::string> s = base;
     for (const char* e : extra) s.insert(e);
