@@ -132,11 +132,12 @@ struct GraphStepper::Impl {
   char start_token = 0;
   int laid_out_for = -1;
   bool relayout_wanted = false;
-  // Cache affinity (several bands): a band's particle state stays on one core. The predict
-  // nodes, and the gather nodes behind the `forced` join, are interchangeable: each claims one
-  // band, preferring its thread's home band (the one it last predicted or gathered), so that a
-  // band is predicted, gathered and corrected on one core, step after step. Which thread does a
-  // band's work does not change its results.
+  // Cache affinity (several bands): a band's data stays on one core. The predict nodes, the
+  // broadphase nodes behind the `binned` join (with their narrowphase, springs and force) and the
+  // gather nodes behind the `forced` join (with their correct and analysis) are interchangeable:
+  // each claims one band, preferring its thread's home band (the one it claimed last), so that
+  // a band's whole step runs on one core, step after step. Which thread does a band's work does
+  // not change its results.
   struct BandClaims {
     std::unique_ptr<std::atomic<bool>[]> taken;  // per band, this step
     void reset(std::size_t bands) {
@@ -147,9 +148,10 @@ struct GraphStepper::Impl {
       for (std::size_t b = 0; b < bands; ++b) taken[b].store(false, std::memory_order_relaxed);
     }
   };
-  BandClaims predict_claims, gather_claims;
+  BandClaims predict_claims, contact_claims, gather_claims;
   std::unique_ptr<std::atomic<int>[]> home_band;  // per arena slot (atomic: slots change threads)
   int home_slots = 0;
+  std::vector<int> contact_band;   // broadphase node k's band this step (narrowphase/k, springs/k, force/k)
   std::vector<int> gathered_band;  // gather node k's band this step (its correct and analysis use it)
   int claimBand(BandClaims& claims);
 
@@ -835,24 +837,34 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   auto tag = [](const char* stage, int b) { return std::string(stage) + "/" + std::to_string(b); };
   predict_claims.reset(static_cast<std::size_t>(B));
   gather_claims.reset(static_cast<std::size_t>(B));
+  contact_claims.reset(static_cast<std::size_t>(B));
   gathered_band.assign(static_cast<std::size_t>(B), 0);
+  contact_band.resize(static_cast<std::size_t>(B));
+  for (int k = 0; k < B; ++k) contact_band[k] = k;
   for (int b = 0; b < B; ++b)  // several bands: node b predicts the band it claims
     pred[b] = add(tag("predict", b), [this, b] { predict<Integrator>(oneBand() ? b : claimBand(predict_claims)); });
   // Every predict done: particles may cross bands, and the pairs may need finding.
   const int predicted = add("predicted", [this] { decidePairFinding(); });
   for (int b = 0; b < B; ++b) binn[b] = add(tag("bin", b), [this, b] { bin(b); });
-  for (int b = 0; b < B; ++b) bp[b] = add(tag("broadphase", b), [this, b] { broadphase(b); });
-  for (int b = 0; b < B; ++b) np[b] = add(tag("narrowphase", b), [this, b] { narrow(b); });
-  for (int b = 0; b < B; ++b) {
-    int prev = np[b];
+  // Several bands: every bin done, broadphase node k claims a band, and narrowphase/k, springs/k
+  // and force/k take the same band.
+  const int binned = oneBand() ? -1 : add("binned", [] {});
+  for (int k = 0; k < B; ++k)
+    bp[k] = add(tag("broadphase", k), [this, k] {
+      if (!oneBand()) contact_band[k] = claimBand(contact_claims);
+      broadphase(contact_band[k]);
+    });
+  for (int k = 0; k < B; ++k) np[k] = add(tag("narrowphase", k), [this, k] { narrow(contact_band[k]); });
+  for (int k = 0; k < B; ++k) {
+    int prev = np[k];
     if constexpr (Tangential::enabled) {
-      const int s = add(tag("springs", b), [this, b] { springs(b); });
+      const int s = add(tag("springs", k), [this, k] { springs(contact_band[k]); });
       edge(prev, s);
       prev = s;
     }
     // The force node does the cohesion too (in the law's lanes), and with one band the gather.
-    frc[b] = add(tag("force", b), [this, b, law] { force<Tangential, kCohesion>(b, law); });
-    edge(prev, frc[b]);
+    frc[k] = add(tag("force", k), [this, k, law] { force<Tangential, kCohesion>(contact_band[k], law); });
+    edge(prev, frc[k]);
   }
   // Several bands: every force done, gather node k claims a band (its particles' contacts are in
   // that band's list and the one above); correct/k and analysis/k take the same band.
@@ -871,8 +883,12 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
     edgeFromStart(pred[b]);
     edge(pred[b], predicted);
     edge(predicted, binn[b]);
-    edge(binn[b], bp[b]);
-    if (b > 0) edge(binn[b - 1], bp[b]);  // the band below's particles reach into b
+    if (oneBand()) {
+      edge(binn[b], bp[b]);
+    } else {  // a band's broadphase reads its own and the band below's bins
+      edge(binn[b], binned);
+      edge(binned, bp[b]);
+    }
     edge(bp[b], np[b]);
     if (oneBand()) {
       edge(frc[b], cor[b]);
@@ -992,6 +1008,7 @@ void GraphStepper::step() {
   m.keep_next = false;
   if (!m.forces_kept) std::vector<ContactForce>().swap(m.bands[0].forces);
   m.predict_claims.clear(m.bands.size());
+  m.contact_claims.clear(m.bands.size());
   m.gather_claims.clear(m.bands.size());
   m.arena.execute([&] {
 #ifdef RODS_TSAN

@@ -204,8 +204,9 @@ TEST_CASE("the graph leaves out what the scene does not need", "[graph][pruning]
     GraphStepper g(w, o);
     return stages(g);
   };
-  // Two bands: the gathers wait for every force (`forced`), so that any gather node can take any band.
-  const std::set<std::string> base{"predict", "predicted", "bin", "broadphase", "narrowphase",
+  // Two bands: the broadphases wait for every bin (`binned`) and the gathers for every force
+  // (`forced`), so that any broadphase or gather node can take any band.
+  const std::set<std::string> base{"predict", "predicted", "bin", "binned", "broadphase", "narrowphase",
                                    "force", "forced", "gather", "correct"};
   auto with = [&](std::initializer_list<const char*> extra) {
     std::set<std::string> s = base;
