@@ -113,6 +113,9 @@ DepositionResult continueRun(Session& s, RunFile& out, const DepositionOptions& 
   out.setFlushHook(opt.run_file_flush_hook);
   GraphOptions go;
   go.threads = opt.threads >= 0 ? opt.threads : s.spec.threads;
+  // An automatic thread count (0: all cores) also keeps a small scene in fewer bands; a count
+  // asked for is taken as it is.
+  if (go.threads == 0) go.min_particles_per_band = GraphOptions::kAutoParticlesPerBand;
   go.analysis = s.spec.output.in_situ;  // the analysis node exists only when asked for
   go.forces_on_request = true;          // the loop announces the steps whose contacts it stores
   GraphLoopStepper stepper(s.world, go, std::move(s.contacts));

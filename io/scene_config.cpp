@@ -57,7 +57,7 @@ std::vector<ParamSpec> makeTable() {
       {"output.in_situ", false, "in-situ measurements by the step graph's analysis node: /series columns "
                                 "coordination (neighbours per rod) and kinetic_rotational (per rod)"},
       {"run.seed", I{1}, "random seed of the feed", 0, 9.2e18},
-      {"run.threads", I{0}, "worker threads; 0: all cores", 0, 4096},
+      {"run.threads", I{0}, "worker threads; 0: all cores, in fewer bands while the scene is small (under 700 rods a band)", 0, 4096},
   };
 }
 

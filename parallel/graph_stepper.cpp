@@ -131,6 +131,13 @@ struct GraphStepper::Impl {
   std::unique_ptr<char[]> tokens;         // one address per node (TSan annotations only)
   char start_token = 0;
   int laid_out_for = -1;
+  int thread_count = 1;
+  int laid_out_band_target = 0;  // targetBands() when laid out
+  int targetBands(int threads) const {
+    const int most = std::max(1, opt.bands_per_thread * threads);
+    if (opt.min_particles_per_band <= 0) return most;
+    return std::clamp(w.particles.mobileCount() / opt.min_particles_per_band, 1, most);
+  }
   bool relayout_wanted = false;
   // Cache affinity (several bands): a band's data stays on one core. The predict nodes, the
   // broadphase nodes behind the `binned` join (with their narrowphase, springs and force) and the
@@ -160,6 +167,7 @@ struct GraphStepper::Impl {
       allow_oversubscription = std::make_unique<tbb::global_control>(
           tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     arena.initialize(threads);
+    thread_count = threads;
     home_slots = threads;
     home_band = std::make_unique<std::atomic<int>[]>(static_cast<std::size_t>(threads));
     for (int k = 0; k < threads; ++k) home_band[k].store(-1, std::memory_order_relaxed);
@@ -291,7 +299,8 @@ void GraphStepper::Impl::rebuild(int threads) {
   std::vector<double> box_y0;
   box_y0.reserve(p.mobileCount());
   for (int i = p.first_mobile; i < n; ++i) box_y0.push_back(grow(box(i)).y0);
-  layout = BandLayout::make(domain, cell, band_reach, std::max(1, opt.bands_per_thread * threads), box_y0);
+  laid_out_band_target = targetBands(threads);
+  layout = BandLayout::make(domain, cell, band_reach, laid_out_band_target, box_y0);
 
   bands.assign(layout.bandCount(), Band{});
   if (oneBand()) {  // only the incidence lists of several bands look particles up
@@ -323,6 +332,7 @@ bool GraphStepper::Impl::appendParticles() {
   const int n_old = laid_out_for, n = p.size();
   if (n_old < 0 || n <= n_old || static_cast<int>(geometry.shape_info.size()) != static_cast<int>(w.shapes.size()))
     return false;
+  if (targetBands(thread_count) != laid_out_band_target) return false;  // grown into more bands
   for (int i = n_old; i < n; ++i)
     if (p.isFixed(i) || 2.0 * w.shapes[p.shape[i]].boundingRadius() + w.params.detectionRange() > max_box_height)
       return false;

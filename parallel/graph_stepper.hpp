@@ -40,6 +40,14 @@ struct GraphOptions {
   // recordForcesOfNextStep(): after the others contacts() has NaN forces (its geometry and
   // springs are whole). Results do not depend on it.
   bool forces_on_request = false;
+  // > 0: at most one band per this many mobile particles (and at least one band), so that a
+  // small scene on several threads is not slowed by the bands' joins: the layout is redone as
+  // the feed crosses a multiple. 0: bands_per_thread * threads bands whatever the count.
+  // Results do not depend on it.
+  int min_particles_per_band = 0;
+  // The value `rods deposit` uses when the thread count is automatic (run.threads = 0): two
+  // bands on two threads were measured slower than one below about 1100 rods (bench/README.md).
+  static constexpr int kAutoParticlesPerBand = 700;
 };
 
 // Computed by the graph's analysis node (GraphOptions::analysis) from the step's state.

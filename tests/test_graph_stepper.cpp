@@ -364,6 +364,36 @@ TEST_CASE("particles added during the run (the feed) keep graph and serial ident
   CHECK(run(true, 1) == serial);
 }
 
+TEST_CASE("a minimum of particles per band: one band while the feed is small, more as it grows, the same bits",
+          "[graph][feed]") {
+  World w;
+  Feeder feeder = fedBox(w);
+  World plain = w;
+  Feeder plain_feeder = feeder;
+  const auto run = [](World& world, Feeder& fd, int per_band, std::vector<int>& band_counts) {
+    GraphOptions o;
+    o.threads = 3;
+    o.min_particles_per_band = per_band;
+    fd.feed(world, 0);
+    GraphStepper g(world, o);
+    for (int k = 0; k < 3000; ++k) {
+      if (fd.feed(world, world.time) > 0) g.particlesChanged();
+      g.step();
+      if (band_counts.empty() || band_counts.back() != g.bandCount()) band_counts.push_back(g.bandCount());
+    }
+    return stateHash(world, g.contacts());
+  };
+  std::vector<int> grown, fixed;
+  const std::uint64_t with_minimum = run(w, feeder, 10, grown);  // 40 rods: 1, then 2, then 3 bands
+  const std::uint64_t without = run(plain, plain_feeder, 0, fixed);
+  REQUIRE(w.particles.mobileCount() == 40);
+  CHECK(grown.front() == 1);
+  CHECK(grown.back() == 3);
+  CHECK(std::is_sorted(grown.begin(), grown.end()));
+  CHECK(fixed.front() > 1);
+  CHECK(with_minimum == without);
+}
+
 TEST_CASE("memory by part: the parts sum to memoryBytes and hold what the state needs", "[graph]") {
   World w = kickedPile(300, 1e3, 0.5);
   GraphOptions o;

@@ -62,7 +62,7 @@ class DepositCommand final : public Command {
     cmd_ = app.add_subcommand("deposit", "deposit rods into the paper's box from a scene file");
     cmd_->add_option("scene", scene_path_, "scene file (TOML); omitted: all defaults");
     cmd_->add_option("--set", sets_, "override a scene key: section.key=value (repeatable)");
-    cmd_->add_option("--threads", threads_, "worker threads (0: all cores; default: the scene's run.threads)")
+    cmd_->add_option("--threads", threads_, "worker threads (0: all cores, fewer bands for a small scene; default: the scene's run.threads)")
         ->check(CLI::Range(0, 4096));
     cmd_->add_option("--out", out_, "output folder (created)")->capture_default_str();
     cmd_->add_flag("--print-defaults", print_defaults_, "print a complete annotated scene file and exit");

@@ -23,7 +23,7 @@ class ResumeCommand final : public Command {
     CLI::App* cmd = app.add_subcommand("resume", "continue an interrupted (or finished) run from its newest good checkpoint");
     cmd->add_option("run", path_, "run folder (its checkpoints/) or one checkpoint file")->required();
     cmd->add_option("--set", sets_, "change an output, stop or checkpoint key: section.key=value (repeatable)");
-    cmd->add_option("--threads", threads_, "worker threads (0: all cores; default: the scene's run.threads)")
+    cmd->add_option("--threads", threads_, "worker threads (0: all cores, fewer bands for a small scene; default: the scene's run.threads)")
         ->check(CLI::Range(0, 4096));
     cmd->add_flag("--quiet", quiet_, "no progress lines");
     return cmd;
