@@ -142,9 +142,10 @@ struct GraphStepper::Impl {
   // Cache affinity (several bands): a band's data stays on one core. The predict nodes, the
   // broadphase nodes behind the `binned` join (with their narrowphase, springs and force) and the
   // gather nodes behind the `forced` join (with their correct and analysis) are interchangeable:
-  // each claims one band, preferring its thread's home band (the one it claimed last), so that
-  // a band's whole step runs on one core, step after step. Which thread does a band's work does
-  // not change its results.
+  // each claims one band, preferring its thread's own bands (arena slot s owns bands s, s + T,
+  // s + 2T, ... of T threads), so that a band's whole step runs on one core, step after step.
+  // The ownership is fixed: a thread that takes another's band (it was free first) does not
+  // make it its own. Which thread does a band's work does not change its results.
   struct BandClaims {
     std::unique_ptr<std::atomic<bool>[]> taken;  // per band, this step
     void reset(std::size_t bands) {
@@ -156,8 +157,7 @@ struct GraphStepper::Impl {
     }
   };
   BandClaims predict_claims, contact_claims, gather_claims;
-  std::unique_ptr<std::atomic<int>[]> home_band;  // per arena slot (atomic: slots change threads)
-  int home_slots = 0;
+  int home_slots = 1;  // the arena's slots (threads)
   std::vector<int> contact_band;   // broadphase node k's band this step (narrowphase/k, springs/k, force/k)
   std::vector<int> gathered_band;  // gather node k's band this step (its correct and analysis use it)
   int claimBand(BandClaims& claims);
@@ -168,9 +168,7 @@ struct GraphStepper::Impl {
           tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     arena.initialize(threads);
     thread_count = threads;
-    home_slots = threads;
-    home_band = std::make_unique<std::atomic<int>[]>(static_cast<std::size_t>(threads));
-    for (int k = 0; k < threads; ++k) home_band[k].store(-1, std::memory_order_relaxed);
+    home_slots = std::max(1, threads);
   }
 
   // ---- layout and ownership -------------------------------------------------------------
@@ -579,17 +577,17 @@ void GraphStepper::Impl::predict(int b) {
 
 int GraphStepper::Impl::claimBand(BandClaims& claims) {
   const int bands_n = static_cast<int>(bands.size());
+  auto take = [&](int b) {
+    return !claims.taken[b].load(std::memory_order_relaxed) && !claims.taken[b].exchange(true);
+  };
   const int slot = tbb::this_task_arena::current_thread_index();
-  const bool has_slot = slot >= 0 && slot < home_slots;
-  int b = has_slot ? home_band[slot].load(std::memory_order_relaxed) : -1;
-  if (b < 0 || b >= bands_n || claims.taken[b].exchange(true)) {
-    // As many claiming nodes as bands, each taking one: a band is always left for this node.
-    for (b = 0; b < bands_n; ++b)
-      if (!claims.taken[b].load(std::memory_order_relaxed) && !claims.taken[b].exchange(true)) break;
-    if (b == bands_n) throw std::logic_error("graph stepper: more claiming nodes than bands");
-  }
-  if (has_slot) home_band[slot].store(b, std::memory_order_relaxed);
-  return b;
+  if (slot >= 0 && slot < home_slots)
+    for (int b = slot; b < bands_n; b += home_slots)
+      if (take(b)) return b;
+  // As many claiming nodes as bands, each taking one: a band is always left for this node.
+  for (int b = 0; b < bands_n; ++b)
+    if (take(b)) return b;
+  throw std::logic_error("graph stepper: more claiming nodes than bands");
 }
 
 void GraphStepper::Impl::bin(int b) {
