@@ -227,9 +227,9 @@ std::string DepositionSpec::largeRunEstimate() const {
   char m[640];
   std::snprintf(m, sizeof m,
                 "estimate for this large run: up to %.3g steps, %.3g particle-steps, about %.2g to %.2g hours on one "
-                "core (1 to 4 M particle-steps/s, bench/README.md; more threads divide it); memory about %.0f MB, "
+                "core (4 to 15 M particle-steps/s, bench/README.md; two cores step 1.7 to 1.9 times as fast); memory about %.0f MB, "
                 "run file up to about %.0f MB of snapshots%s",
-                feed_steps + relax_steps, particle_steps, particle_steps / 4e6 / 3600, particle_steps / 1e6 / 3600,
+                feed_steps + relax_steps, particle_steps, particle_steps / 15e6 / 3600, particle_steps / 4e6 / 3600,
                 memory / 1e6, snapshots / 1e6,
                 ram > 0 && memory > 0.5 * ram ? " (more than half of this machine's memory)" : "");
   return m;
