@@ -131,7 +131,7 @@ struct GraphStepper::Impl {
   std::unique_ptr<char[]> tokens;         // one address per node (TSan annotations only)
   char start_token = 0;
   int laid_out_for = -1;
-  int thread_count = 1;
+  int thread_count = 1;  // the arena's slots
   int laid_out_band_target = 0;  // targetBands() when laid out
   int targetBands(int threads) const {
     const int most = std::max(1, opt.bands_per_thread * threads);
@@ -157,7 +157,6 @@ struct GraphStepper::Impl {
     }
   };
   BandClaims predict_claims, contact_claims, gather_claims;
-  int home_slots = 1;  // the arena's slots (threads)
   std::vector<int> contact_band;   // broadphase node k's band this step (narrowphase/k, springs/k, force/k)
   std::vector<int> gathered_band;  // gather node k's band this step (its correct and analysis use it)
   int claimBand(BandClaims& claims);
@@ -167,8 +166,7 @@ struct GraphStepper::Impl {
       allow_oversubscription = std::make_unique<tbb::global_control>(
           tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     arena.initialize(threads);
-    thread_count = threads;
-    home_slots = std::max(1, threads);
+    thread_count = std::max(1, threads);
   }
 
   // ---- layout and ownership -------------------------------------------------------------
@@ -581,8 +579,8 @@ int GraphStepper::Impl::claimBand(BandClaims& claims) {
     return !claims.taken[b].load(std::memory_order_relaxed) && !claims.taken[b].exchange(true);
   };
   const int slot = tbb::this_task_arena::current_thread_index();
-  if (slot >= 0 && slot < home_slots)
-    for (int b = slot; b < bands_n; b += home_slots)
+  if (slot >= 0 && slot < thread_count)
+    for (int b = slot; b < bands_n; b += thread_count)
       if (take(b)) return b;
   // As many claiming nodes as bands, each taking one: a band is always left for this node.
   for (int b = 0; b < bands_n; ++b)
