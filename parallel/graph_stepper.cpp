@@ -133,32 +133,34 @@ struct GraphStepper::Impl {
   int laid_out_for = -1;
   int thread_count = 1;  // the arena's slots
   int laid_out_band_target = 0;  // targetBands() when laid out
-  int targetBands(int threads) const {
-    const int most = std::max(1, opt.bands_per_thread * threads);
+  int targetBands() const {
+    const int most = std::max(1, opt.bands_per_thread * thread_count);
     if (opt.min_particles_per_band <= 0) return most;
     return std::clamp(w.particles.mobileCount() / opt.min_particles_per_band, 1, most);
   }
   bool relayout_wanted = false;
-  // Cache affinity (several bands): a band's data stays on one core. The predict nodes, the
-  // broadphase nodes behind the `binned` join (with their narrowphase, springs and force) and the
-  // gather nodes behind the `forced` join (with their correct and analysis) are interchangeable:
-  // each claims one band, preferring its thread's own bands (arena slot s owns bands s, s + T,
+  // Cache affinity: a band's data stays on one core. The predict nodes, the broadphase nodes
+  // (behind the `binned` join with several bands; with their narrowphase, springs and force) and
+  // the gather nodes (behind the `forced` join; with their correct and analysis; with one band
+  // the correct nodes) are interchangeable: each claims one band, preferring its thread's own bands (arena slot s owns bands s, s + T,
   // s + 2T, ... of T threads), so that a band's whole step runs on one core, step after step.
   // The ownership is fixed: a thread that takes another's band (it was free first) does not
   // make it its own. Which thread does a band's work does not change its results.
   struct BandClaims {
     std::unique_ptr<std::atomic<bool>[]> taken;  // per band, this step
-    void reset(std::size_t bands) {
+    std::size_t bands = 0;
+    void reset(std::size_t band_count) {
+      bands = band_count;
       taken = std::make_unique<std::atomic<bool>[]>(bands);
-      clear(bands);
+      clear();
     }
-    void clear(std::size_t bands) {  // before every step
+    void clear() {  // before every step
       for (std::size_t b = 0; b < bands; ++b) taken[b].store(false, std::memory_order_relaxed);
     }
   };
   BandClaims predict_claims, contact_claims, gather_claims;
   std::vector<int> contact_band;   // broadphase node k's band this step (narrowphase/k, springs/k, force/k)
-  std::vector<int> gathered_band;  // gather node k's band this step (its correct and analysis use it)
+  std::vector<int> finish_band;    // gather node k's band this step (correct/k, analysis/k); one band: correct/k's
   int claimBand(BandClaims& claims);
 
   Impl(World& world, const GraphOptions& o, int threads) : w(world), opt(o) {
@@ -170,7 +172,7 @@ struct GraphStepper::Impl {
   }
 
   // ---- layout and ownership -------------------------------------------------------------
-  void rebuild(int threads);
+  void rebuild();
   bool appendParticles();
   void sizeSkinBuffers();
   void decidePairFinding();
@@ -249,7 +251,7 @@ struct GraphStepper::Impl {
 // ---------------------------------------------------------------------------------------------
 // Layout
 
-void GraphStepper::Impl::rebuild(int threads) {
+void GraphStepper::Impl::rebuild() {
   ParticleStore& p = w.particles;
   const int n = p.size();
   const double range = w.params.detectionRange();
@@ -295,7 +297,7 @@ void GraphStepper::Impl::rebuild(int threads) {
   std::vector<double> box_y0;
   box_y0.reserve(p.mobileCount());
   for (int i = p.first_mobile; i < n; ++i) box_y0.push_back(grow(box(i)).y0);
-  laid_out_band_target = targetBands(threads);
+  laid_out_band_target = targetBands();
   layout = BandLayout::make(domain, cell, band_reach, laid_out_band_target, box_y0);
 
   bands.assign(layout.bandCount(), Band{});
@@ -328,7 +330,7 @@ bool GraphStepper::Impl::appendParticles() {
   const int n_old = laid_out_for, n = p.size();
   if (n_old < 0 || n <= n_old || static_cast<int>(geometry.shape_info.size()) != static_cast<int>(w.shapes.size()))
     return false;
-  if (targetBands(thread_count) != laid_out_band_target) return false;  // grown into more bands
+  if (targetBands() != laid_out_band_target) return false;  // grown into more bands
   for (int i = n_old; i < n; ++i)
     if (p.isFixed(i) || 2.0 * w.shapes[p.shape[i]].boundingRadius() + w.params.detectionRange() > max_box_height)
       return false;
@@ -844,11 +846,10 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   predict_claims.reset(static_cast<std::size_t>(B));
   gather_claims.reset(static_cast<std::size_t>(B));
   contact_claims.reset(static_cast<std::size_t>(B));
-  gathered_band.assign(static_cast<std::size_t>(B), 0);
-  contact_band.resize(static_cast<std::size_t>(B));
-  for (int k = 0; k < B; ++k) contact_band[k] = k;
-  for (int b = 0; b < B; ++b)  // several bands: node b predicts the band it claims
-    pred[b] = add(tag("predict", b), [this, b] { predict<Integrator>(oneBand() ? b : claimBand(predict_claims)); });
+  contact_band.assign(static_cast<std::size_t>(B), 0);
+  finish_band.assign(static_cast<std::size_t>(B), 0);
+  for (int k = 0; k < B; ++k)  // node k predicts the band it claims
+    pred[k] = add(tag("predict", k), [this, k] { predict<Integrator>(claimBand(predict_claims)); });
   // Every predict done: particles may cross bands, and the pairs may need finding.
   const int predicted = add("predicted", [this] { decidePairFinding(); });
   for (int b = 0; b < B; ++b) binn[b] = add(tag("bin", b), [this, b] { bin(b); });
@@ -857,7 +858,7 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   const int binned = oneBand() ? -1 : add("binned", [] {});
   for (int k = 0; k < B; ++k)
     bp[k] = add(tag("broadphase", k), [this, k] {
-      if (!oneBand()) contact_band[k] = claimBand(contact_claims);
+      contact_band[k] = claimBand(contact_claims);
       broadphase(contact_band[k]);
     });
   for (int k = 0; k < B; ++k) np[k] = add(tag("narrowphase", k), [this, k] { narrow(contact_band[k]); });
@@ -879,12 +880,12 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
     forced = add("forced", [] {});
     for (int k = 0; k < B; ++k)
       gat[k] = add(tag("gather", k), [this, k] {
-        gathered_band[k] = claimBand(gather_claims);
-        gather(gathered_band[k]);
+        finish_band[k] = claimBand(gather_claims);
+        gather(finish_band[k]);
       });
   }
   for (int k = 0; k < B; ++k)
-    cor[k] = add(tag("correct", k), [this, k, integrator] { correct(oneBand() ? k : gathered_band[k], integrator); });
+    cor[k] = add(tag("correct", k), [this, k, integrator] { correct(finish_band[k], integrator); });
   for (int b = 0; b < B; ++b) {
     edgeFromStart(pred[b]);
     edge(pred[b], predicted);
@@ -906,7 +907,7 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   }
   if (opt.analysis)
     for (int k = 0; k < B; ++k)
-      edge(cor[k], add(tag("analysis", k), [this, k] { analysis(oneBand() ? k : gathered_band[k]); }));
+      edge(cor[k], add(tag("analysis", k), [this, k] { analysis(finish_band[k]); }));
   tokens = std::make_unique<char[]>(nodes.size());
 }
 
@@ -939,7 +940,7 @@ GraphStepper::GraphStepper(World& world, GraphOptions options, ContactList histo
   impl_ = std::make_unique<Impl>(world, options, threads_);
   impl_->merged = std::move(history);
   impl_->features = SceneFeatures::of(world);
-  impl_->rebuild(threads_);
+  impl_->rebuild();
 }
 
 GraphStepper::~GraphStepper() = default;
@@ -947,7 +948,7 @@ GraphStepper::~GraphStepper() = default;
 void GraphStepper::particlesChanged() {
   if (impl_->appendParticles()) return;
   impl_->mergeContacts();
-  impl_->rebuild(threads_);
+  impl_->rebuild();
 }
 
 void GraphStepper::recordForcesOfNextStep() { impl_->keep_next = true; }
@@ -1013,9 +1014,7 @@ void GraphStepper::step() {
   m.forces_kept = !m.opt.forces_on_request || !m.oneBand() || m.keep_next;
   m.keep_next = false;
   if (!m.forces_kept) std::vector<ContactForce>().swap(m.bands[0].forces);
-  m.predict_claims.clear(m.bands.size());
-  m.contact_claims.clear(m.bands.size());
-  m.gather_claims.clear(m.bands.size());
+  for (Impl::BandClaims* c : {&m.predict_claims, &m.contact_claims, &m.gather_claims}) c->clear();
   m.arena.execute([&] {
 #ifdef RODS_TSAN
     __tsan_release(&m.start_token);

@@ -63,6 +63,21 @@ Feeder fedBox(World& w) {
   return Feeder(f, w.addShape(makeRod(3)));
 }
 
+// Steps a fed box `steps` times on a graph stepper with options o (the feed's first rods are in
+// before the stepper is built), telling it of every insertion; after_step(g) follows each step.
+// Returns the final state's hash.
+template <class AfterStep>
+std::uint64_t stepFedBox(World& world, Feeder& fd, const GraphOptions& o, int steps, AfterStep&& after_step) {
+  fd.feed(world, 0);
+  GraphStepper g(world, o);
+  for (int k = 0; k < steps; ++k) {
+    if (fd.feed(world, world.time) > 0) g.particlesChanged();
+    g.step();
+    after_step(g);
+  }
+  return stateHash(world, g.contacts());
+}
+
 std::set<std::string> stages(const GraphStepper& g) {
   std::set<std::string> s;
   for (const std::string& n : g.nodeNames()) s.insert(n.substr(0, n.find('/')));
@@ -179,13 +194,9 @@ TEST_CASE("the skin's pairs are found again when rods are fed in", "[graph][skin
     GraphOptions o;
     o.threads = 2;
     o.skin = skin;
-    fd.feed(world, 0);
-    GraphStepper g(world, o);
-    for (int k = 0; k < 4000; ++k) {
-      if (fd.feed(world, world.time) > 0) g.particlesChanged();
-      g.step();
-    }
-    return std::make_pair(g.pairFindings(), stateHash(world, g.contacts()));
+    std::uint64_t findings = 0;
+    const std::uint64_t hash = stepFedBox(world, fd, o, 4000, [&](const GraphStepper& g) { findings = g.pairFindings(); });
+    return std::make_pair(findings, hash);
   };
   const auto [with_skin, hash_with_skin] = run(w, feeder, 1.0);
   const auto [findings_plain, hash_plain] = run(plain, plain_feeder, 0.0);
@@ -374,14 +385,9 @@ TEST_CASE("a minimum of particles per band: one band while the feed is small, mo
     GraphOptions o;
     o.threads = 3;
     o.min_particles_per_band = per_band;
-    fd.feed(world, 0);
-    GraphStepper g(world, o);
-    for (int k = 0; k < 3000; ++k) {
-      if (fd.feed(world, world.time) > 0) g.particlesChanged();
-      g.step();
+    return stepFedBox(world, fd, o, 3000, [&](const GraphStepper& g) {
       if (band_counts.empty() || band_counts.back() != g.bandCount()) band_counts.push_back(g.bandCount());
-    }
-    return stateHash(world, g.contacts());
+    });
   };
   std::vector<int> grown, fixed;
   const std::uint64_t with_minimum = run(w, feeder, 10, grown);  // 40 rods: 1, then 2, then 3 bands

@@ -1,11 +1,14 @@
 #!/bin/bash
-# usage: scaling.sh OUT ROUNDS BENCH_STEP... : interleaved bench_step runs (one repetition each) of the
-# 6000-rod d = 5 Bo = 0 and d = 10 Bo = 1e4 beds on 1 and 2 threads; one line per benchmark and binary
+# usage: [THREADS=2] scaling.sh OUT ROUNDS BENCH_STEP... : interleaved bench_step runs (one repetition
+# each) of the 6000-rod d = 5 Bo = 0 and d = 10 Bo = 1e4 beds on 1 and 2 threads (THREADS: a regex of
+# thread counts, default [12]); one line per benchmark and binary. scripts_2026-12-21/scaling.sh's,
+# with a filter that also matches builds from before the bed:N argument (b08110c).
 out=$1; rounds=$2; shift 2
+threads=${THREADS:-[12]}
 echo "# scaling $(date +%T), load average $(cut -d' ' -f1-3 /proc/loadavg)" >> $out
 for r in $(seq $rounds); do
   for bin in "$@"; do
-    RODS_BED_CACHE=/var/tmp/rods-beds $bin --benchmark_filter='BM_GraphStep/n:6000/d:(5/Bo:0|10/Bo:10000)/threads:[12](/bed:0)?/min' \
+    RODS_BED_CACHE=/var/tmp/rods-beds $bin --benchmark_filter='BM_GraphStep/n:6000/d:(5/Bo:0|10/Bo:10000)/threads:'"$threads"'(/bed:0)?/min' \
       --benchmark_min_time=1 2>/dev/null | grep "^BM_GraphStep" | \
       sed -E 's/.*(d:[0-9]+\/Bo:[0-9]+\/threads:[0-9]).*particle_steps_per_s=([0-9.]+)M.*/\1 \2/' | \
       while read b v; do echo "$r $(basename $bin) $b $v" >> $out; done
