@@ -849,7 +849,7 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   contact_band.assign(static_cast<std::size_t>(B), 0);
   finish_band.assign(static_cast<std::size_t>(B), 0);
   for (int k = 0; k < B; ++k)  // node k predicts the band it claims
-    pred[k] = add(tag("predict", k), [this, k] { predict<Integrator>(claimBand(predict_claims)); });
+    pred[k] = add(tag("predict", k), [this] { predict<Integrator>(claimBand(predict_claims)); });
   // Every predict done: particles may cross bands, and the pairs may need finding.
   const int predicted = add("predicted", [this] { decidePairFinding(); });
   for (int b = 0; b < B; ++b) binn[b] = add(tag("bin", b), [this, b] { bin(b); });
