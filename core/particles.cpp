@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "array_slack.hpp"
+
 namespace rods {
 
 int ParticleStore::add(std::uint32_t particle_id, std::uint32_t shape_index, double m,
@@ -32,6 +34,23 @@ void ParticleStore::resizeForces() {
   fy.resize(id.size(), 0.0);
   tau.resize(id.size(), 0.0);
   contact_count.resize(id.size(), 0);
+}
+
+void ParticleStore::keepSlackAfterArrays() {
+  keepSlackAfter(id);
+  keepSlackAfter(shape);
+  keepSlackAfter(inv_mass);
+  keepSlackAfter(inv_inertia);
+  keepSlackAfter(mass);
+  for (int k = 0; k < kGearOrder; ++k) {
+    keepSlackAfter(x[k]);
+    keepSlackAfter(y[k]);
+    keepSlackAfter(th[k]);
+  }
+  keepSlackAfter(fx);
+  keepSlackAfter(fy);
+  keepSlackAfter(tau);
+  keepSlackAfter(contact_count);
 }
 
 }  // namespace rods

@@ -46,6 +46,9 @@ struct ParticleStore {
   int add(std::uint32_t particle_id, std::uint32_t shape_index, double m, double inertia,
           bool fixed, const Vec2& pos, double angle, const Vec2& vel, double omega, double dt);
   void resizeForces();
+  // Keeps unused capacity after every array (array_slack.hpp): for steppers that stream through
+  // parts of them on several cores. Contents unchanged.
+  void keepSlackAfterArrays();
 };
 
 }  // namespace rods

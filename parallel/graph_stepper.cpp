@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "array_slack.hpp"
 #include "step_kernels.hpp"
 
 // ThreadSanitizer cannot see the synchronisation inside the (uninstrumented) TBB library. Under
@@ -359,7 +360,7 @@ bool GraphStepper::Impl::appendParticles() {
 
 // New particles or a new layout: the pairs are found again at the next step.
 void GraphStepper::Impl::sizeSkinBuffers() {
-  const ParticleStore& p = w.particles;
+  const ParticleStore& p = w.particles;  // (its arrays may be reallocated below, not resized)
   const int n = p.size();
   next_band.resize(n, -1);
   for (int b = 0; b < static_cast<int>(bands.size()); ++b)
@@ -371,6 +372,11 @@ void GraphStepper::Impl::sizeSkinBuffers() {
   for (std::size_t k = 0; k < w.shapes.size(); ++k)
     vertex_reach[k] = w.shapes[k].boundingRadius() - w.shapes[k].radius;
   pairs_current = false;
+  if (!oneBand()) {  // the bands stream through parts of these arrays on several cores
+    w.particles.keepSlackAfterArrays();
+    for (std::vector<double>* v : {&geometry.vx, &geometry.vy, &ref_x, &ref_y, &ref_th}) keepSlackAfter(*v);
+    for (std::vector<std::int32_t>* v : {&geometry.offset, &next_band, &band_of, &slot_of}) keepSlackAfter(*v);
+  }
 }
 
 // Once every predict is done: a vertex that moved skin / 2 may have left its grown box, so the
