@@ -41,6 +41,13 @@ namespace rods {
 namespace {
 
 using Node = tbb::flow::continue_node<tbb::flow::continue_msg>;
+// A node run at once by the thread that completes its last predecessor, without a task of its
+// own (oneTBB's lightweight policy): the joins, and each band chain's nodes after the one that
+// claimed the band, so the chain stays on that thread. The nodes that must run beside each
+// other (predict, bin, broadphase, gather) stay ordinary: a node's lightweight successors would
+// run one after another on its thread. (Each task saved spares a few atomics on lines the other
+// core wrote, about 0.5 us apiece on the VM of bench/README.md.)
+using Inline = tbb::flow::continue_node<tbb::flow::continue_msg, tbb::flow::lightweight>;
 using laws::CundallStrack;
 using laws::NoFriction;
 
@@ -126,7 +133,12 @@ struct GraphStepper::Impl {
   tbb::task_arena arena;
   std::unique_ptr<tbb::flow::graph> graph;
   std::unique_ptr<tbb::flow::broadcast_node<tbb::flow::continue_msg>> start;
-  std::vector<std::unique_ptr<Node>> nodes;
+  struct NodeRef {
+    std::unique_ptr<tbb::flow::graph_node> owner;
+    tbb::flow::sender<tbb::flow::continue_msg>* out;
+    tbb::flow::receiver<tbb::flow::continue_msg>* in;
+  };
+  std::vector<NodeRef> nodes;
   std::vector<std::string> names;
   std::vector<std::vector<int>> preds;    // node index -> predecessor node indices (-1: start)
   std::unique_ptr<char[]> tokens;         // one address per node (TSan annotations only)
@@ -140,6 +152,11 @@ struct GraphStepper::Impl {
     return std::clamp(w.particles.mobileCount() / opt.min_particles_per_band, 1, most);
   }
   bool relayout_wanted = false;
+  // The particles a band owns in this step, after predict: owned_next when the pairs were found
+  // again (bin() sorted them into bands anew), otherwise those it owned before.
+  const std::vector<std::int32_t>& ownedNow(const Band& band) const {
+    return find_pairs ? band.owned_next : band.owned;
+  }
   // Cache affinity: a band's data stays on one core. The predict nodes, the broadphase nodes
   // (behind the `binned` join with several bands; with their narrowphase, springs and force) and
   // the gather nodes (behind the `forced` join; with their correct and analysis; with one band
@@ -229,22 +246,25 @@ struct GraphStepper::Impl {
     __tsan_release(&tokens[self]);
 #endif
   }
+  template <class NodeType = Node>
   int add(const std::string& name, std::function<void()> body) {
     const int self = static_cast<int>(nodes.size());
     names.push_back(name);
     preds.emplace_back();
     bodies.push_back(std::move(body));
     // The wrapper is not instrumented: it only forwards to runNode, which orders itself.
-    nodes.push_back(std::make_unique<Node>(
-        *graph, [this, self](const tbb::flow::continue_msg&) RODS_NO_TSAN { runNode(self); }));
+    auto node = std::make_unique<NodeType>(
+        *graph, [this, self](const tbb::flow::continue_msg&) RODS_NO_TSAN { runNode(self); });
+    NodeType* raw = node.get();
+    nodes.push_back(NodeRef{std::move(node), raw, raw});
     return self;
   }
   void edge(int from, int to) {
-    tbb::flow::make_edge(*nodes[from], *nodes[to]);
+    tbb::flow::make_edge(*nodes[from].out, *nodes[to].in);
     preds[to].push_back(from);
   }
   void edgeFromStart(int to) {
-    tbb::flow::make_edge(*start, *nodes[to]);
+    tbb::flow::make_edge(*start, *nodes[to].in);
     preds[to].push_back(-1);
   }
 };
@@ -598,10 +618,7 @@ int GraphStepper::Impl::claimBand(BandClaims& claims) {
 
 void GraphStepper::Impl::bin(int b) {
   Band& band = bands[b];
-  if (!find_pairs) {  // the pairs are kept, and with them who owns what
-    band.owned_next = band.owned;
-    return;
-  }
+  if (!find_pairs) return;  // the pairs are kept, and with them who owns what (ownedNow)
   band.owned_next.clear();
   // Each source list is ascending: merge them as they are appended (sorting only the rare jumpers).
   for (int nb = std::max(0, b - 1); nb <= std::min(layout.bandCount() - 1, b + 1); ++nb) {
@@ -670,8 +687,8 @@ void GraphStepper::Impl::narrow(int b) {
   if (band.same_contacts || oneBand()) return;
   // Incidence lists by counting sort; contacts are visited in key order, so every particle's
   // list is key-ordered.
-  const std::size_t n_own = band.owned_next.size();
-  const std::size_t n_low = b > 0 ? bands[b - 1].owned_next.size() : 0;
+  const std::size_t n_own = ownedNow(band).size();
+  const std::size_t n_low = b > 0 ? ownedNow(bands[b - 1]).size() : 0;
   band.own_start.assign(n_own + 1, 0);
   band.low_start.assign(n_low + 1, 0);
   // One pass looks up each endpoint's list and slot (random reads) and keeps the code; the fill
@@ -750,8 +767,9 @@ void GraphStepper::Impl::gather(int b) {
   Band& band = bands[b];
   ParticleStore& p = w.particles;
   const Band* above = b + 1 < layout.bandCount() ? &bands[b + 1] : nullptr;
-  for (std::size_t s = 0; s < band.owned_next.size(); ++s) {
-    const std::int32_t i = band.owned_next[s];
+  const std::vector<std::int32_t>& own = ownedNow(band);
+  for (std::size_t s = 0; s < own.size(); ++s) {
+    const std::int32_t i = own[s];
     // Merge this band's and the upper band's key-ordered lists: the serial key order exactly.
     const std::int32_t* u = band.own_ref.data() + band.own_start[s];
     const std::int32_t* u_end = band.own_ref.data() + band.own_start[s + 1];
@@ -792,7 +810,7 @@ void GraphStepper::Impl::correct(int b, const Integrator& integrator) {
   ParticleStore& p = w.particles;
   const double dt = w.params.dt;
   const Vec2 g = w.params.gravity;
-  const std::vector<std::int32_t>& own = bands[b].owned_next;
+  const std::vector<std::int32_t>& own = ownedNow(bands[b]);
   forEachIndexRun(own, 0, own.size(), [&](int begin, int end) {
     correctRange(integrator, p.x, p.fx.data(), p.inv_mass.data(), g.x(), dt, begin, end);
     correctRange(integrator, p.y, p.fy.data(), p.inv_mass.data(), g.y(), dt, begin, end);
@@ -805,7 +823,7 @@ void GraphStepper::Impl::analysis(int b) {
   const double dt = w.params.dt;
   Band& band = bands[b];
   double e = 0, e_rot = 0;
-  for (const std::int32_t i : band.owned_next) {
+  for (const std::int32_t i : ownedNow(band)) {
     e += p.kineticEnergy(i, dt);
     const double om = p.th[1][i] / dt;
     e_rot += 0.5 * om * om / p.inv_inertia[i];
@@ -857,33 +875,33 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   for (int k = 0; k < B; ++k)  // node k predicts the band it claims
     pred[k] = add(tag("predict", k), [this] { predict<Integrator>(claimBand(predict_claims)); });
   // Every predict done: particles may cross bands, and the pairs may need finding.
-  const int predicted = add("predicted", [this] { decidePairFinding(); });
+  const int predicted = add<Inline>("predicted", [this] { decidePairFinding(); });
   for (int b = 0; b < B; ++b) binn[b] = add(tag("bin", b), [this, b] { bin(b); });
   // Several bands: every bin done, broadphase node k claims a band, and narrowphase/k, springs/k
   // and force/k take the same band.
-  const int binned = oneBand() ? -1 : add("binned", [] {});
+  const int binned = oneBand() ? -1 : add<Inline>("binned", [] {});
   for (int k = 0; k < B; ++k)
     bp[k] = add(tag("broadphase", k), [this, k] {
       contact_band[k] = claimBand(contact_claims);
       broadphase(contact_band[k]);
     });
-  for (int k = 0; k < B; ++k) np[k] = add(tag("narrowphase", k), [this, k] { narrow(contact_band[k]); });
+  for (int k = 0; k < B; ++k) np[k] = add<Inline>(tag("narrowphase", k), [this, k] { narrow(contact_band[k]); });
   for (int k = 0; k < B; ++k) {
     int prev = np[k];
     if constexpr (Tangential::enabled) {
-      const int s = add(tag("springs", k), [this, k] { springs(contact_band[k]); });
+      const int s = add<Inline>(tag("springs", k), [this, k] { springs(contact_band[k]); });
       edge(prev, s);
       prev = s;
     }
     // The force node does the cohesion too (in the law's lanes), and with one band the gather.
-    frc[k] = add(tag("force", k), [this, k, law] { force<Tangential, kCohesion>(contact_band[k], law); });
+    frc[k] = add<Inline>(tag("force", k), [this, k, law] { force<Tangential, kCohesion>(contact_band[k], law); });
     edge(prev, frc[k]);
   }
   // Several bands: every force done, gather node k claims a band (its particles' contacts are in
   // that band's list and the one above); correct/k and analysis/k take the same band.
   int forced = -1;
   if (!oneBand()) {
-    forced = add("forced", [] {});
+    forced = add<Inline>("forced", [] {});
     for (int k = 0; k < B; ++k)
       gat[k] = add(tag("gather", k), [this, k] {
         finish_band[k] = claimBand(gather_claims);
@@ -891,7 +909,7 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
       });
   }
   for (int k = 0; k < B; ++k)
-    cor[k] = add(tag("correct", k), [this, k, integrator] { correct(finish_band[k], integrator); });
+    cor[k] = add<Inline>(tag("correct", k), [this, k, integrator] { correct(finish_band[k], integrator); });
   for (int b = 0; b < B; ++b) {
     edgeFromStart(pred[b]);
     edge(pred[b], predicted);
@@ -913,7 +931,7 @@ void GraphStepper::Impl::buildGraph(const Integrator& integrator) {
   }
   if (opt.analysis)
     for (int k = 0; k < B; ++k)
-      edge(cor[k], add(tag("analysis", k), [this, k] { analysis(finish_band[k]); }));
+      edge(cor[k], add<Inline>(tag("analysis", k), [this, k] { analysis(finish_band[k]); }));
   tokens = std::make_unique<char[]>(nodes.size());
 }
 
@@ -1046,7 +1064,7 @@ void GraphStepper::step() {
     an.contacts += b.contacts_in_range;
     an.rod_pairs += b.rod_pairs;
     an.wall_pairs += b.wall_pairs;
-    b.owned.swap(b.owned_next);
+    if (m.find_pairs) b.owned.swap(b.owned_next);  // otherwise who owns what did not change
     m.relayout_wanted |= b.left_domain;
   }
   // Bands drift out of balance as the deposit grows: lay out again when one holds twice its share.
