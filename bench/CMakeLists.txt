@@ -13,3 +13,9 @@ target_link_libraries(step_bed PRIVATE rods_app)
 
 # The accuracy-versus-cost study (issue 7).
 add_subdirectory(accuracy)
+
+# The round trip of a cache line between two cores (bench/README.md quotes it beside two-thread
+# figures: a VM's vCPU placement can change what two threads gain).
+find_package(Threads REQUIRED)
+add_executable(core_latency core_latency.cpp)
+target_link_libraries(core_latency PRIVATE Threads::Threads)
