@@ -1,7 +1,7 @@
 add_library(rods_app stop_signals.cpp deposition_run.cpp analyze_run.cpp averaged_packing.cpp
             campaign.cpp campaign_plan.cpp campaign_report.cpp process_pool.cpp
             run_status.cpp slurm_launcher.cpp campaign_status.cpp
-            settled_bed.cpp scaling_bench.cpp
+            settled_bed.cpp scaling_bench.cpp core_round_trip.cpp
             checkpoint_keeper.cpp progress_printer.cpp test_hooks.cpp)
 target_include_directories(rods_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rods_app PUBLIC rods_parallel rods_io rods_analysis)

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core_round_trip.hpp"
 #include "graph_stepper.hpp"
 #include "settled_bed.hpp"
 
@@ -28,6 +29,9 @@ std::vector<int> defaultThreadCounts(int cores) {
 }
 
 namespace {
+
+// Exchanges per round-trip measurement: some 10-50 ms.
+constexpr long kRoundTrips = 100000;
 
 using Clock = std::chrono::steady_clock;
 
@@ -128,6 +132,13 @@ ScalingResult runScalingBench(const ScalingBenchOptions& o) {
   // The load before the run: a busy machine makes the numbers mean little (scalingTable warns).
   double load[1];
   if (getloadavg(load, 1) == 1) r.load_average = load[0];
+  const auto cpus = twoAllowedCpus();
+  auto roundTrip = [&] { return cpus ? cacheLineRoundTripNs(cpus->first, cpus->second, kRoundTrips).value_or(-1) : -1; };
+  if (cpus) {
+    r.round_trip_cpus[0] = cpus->first;
+    r.round_trip_cpus[1] = cpus->second;
+  }
+  r.round_trip_ns_before = roundTrip();
   r.aspect_ratio = o.aspect_ratio;
   r.bond_number = o.bond_number;
   r.bed = o.bed;
@@ -144,6 +155,7 @@ ScalingResult runScalingBench(const ScalingBenchOptions& o) {
     compareWithFirst(p, r.points);
     r.points.push_back(p);
   }
+  r.round_trip_ns_after = roundTrip();
   return r;
 }
 
@@ -155,6 +167,13 @@ std::string scalingTable(const ScalingResult& r) {
   s << line;
   std::snprintf(line, sizeof line, "machine: %d cores, load average %.2f before the run\n", r.cores, r.load_average);
   s << line;
+  if (r.round_trip_ns_before > 0 && r.round_trip_ns_after > 0) {
+    std::snprintf(line, sizeof line,
+                  "a cache line's round trip between CPUs %d and %d: %.0f ns before, %.0f ns after (the price of "
+                  "each handover between threads; see the README)\n",
+                  r.round_trip_cpus[0], r.round_trip_cpus[1], r.round_trip_ns_before, r.round_trip_ns_after);
+    s << line;
+  }
   if (r.load_average >= kBusyLoad) {
     std::snprintf(line, sizeof line,
                   "warning: the machine is busy (load average %.2f): other work shares the cores, so these numbers "
@@ -189,7 +208,14 @@ std::string scalingJson(const ScalingResult& r) {
   s.precision(10);
   s << "{\n  \"bed\": \"" << bedKindName(r.bed) << "\",\n  \"rods\": " << r.rods << ",\n  \"aspect_ratio\": " << r.aspect_ratio << ",\n  \"bond_number\": "
     << r.bond_number << ",\n  \"cores\": " << r.cores << ",\n  \"load_average\": " << r.load_average
-    << ",\n  \"busy\": " << (r.load_average >= kBusyLoad ? "true" : "false") << ",\n  \"points\": [";
+    << ",\n  \"busy\": " << (r.load_average >= kBusyLoad ? "true" : "false");
+  s << ",\n  \"round_trip_ns\": ";
+  if (r.round_trip_ns_before > 0 && r.round_trip_ns_after > 0)
+    s << "{\"cpus\": [" << r.round_trip_cpus[0] << ", " << r.round_trip_cpus[1] << "], \"before\": " << r.round_trip_ns_before
+      << ", \"after\": " << r.round_trip_ns_after << "}";
+  else
+    s << "null";
+  s << ",\n  \"points\": [";
   for (std::size_t k = 0; k < r.points.size(); ++k) {
     const ScalingPoint& p = r.points[k];
     s << (k ? "," : "") << "\n    {\"threads\": " << p.threads << ", \"steps\": " << p.steps << ", \"seconds\": " << p.seconds

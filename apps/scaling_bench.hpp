@@ -2,7 +2,8 @@
 // `rods bench`: the step's speed on a standard settled bed at a list of thread counts, for a
 // person who wants to know what a new workstation does (particle-steps per second, speed-up and
 // parallel efficiency), with the machine's load beside it since a busy machine gives numbers that
-// mean little.
+// mean little, and the round trip of a cache line between two cores, which decides what several
+// threads gain.
 #include <string>
 #include <vector>
 
@@ -37,6 +38,10 @@ struct ScalingResult {
   BedKind bed = BedKind::Deposited;
   int cores = 0;
   double load_average = -1;  // 1-minute load average before the run (-1: unknown)
+  // A cache line's round trip between the first two allowed CPUs before and after the run, in ns
+  // (core_round_trip.hpp; -1: one CPU, or could not pin): on a VM it can change while it runs.
+  int round_trip_cpus[2] = {-1, -1};
+  double round_trip_ns_before = -1, round_trip_ns_after = -1;
   std::string bed_file;
   bool bed_built = false;
   std::vector<ScalingPoint> points;

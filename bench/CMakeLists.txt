@@ -16,6 +16,5 @@ add_subdirectory(accuracy)
 
 # The round trip of a cache line between two cores (bench/README.md quotes it beside two-thread
 # figures: a VM's vCPU placement can change what two threads gain).
-find_package(Threads REQUIRED)
 add_executable(core_latency core_latency.cpp)
-target_link_libraries(core_latency PRIVATE Threads::Threads)
+target_link_libraries(core_latency PRIVATE rods_app)

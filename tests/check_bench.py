@@ -45,6 +45,20 @@ assert abs(p2["speedup"] - p2["particle_steps_per_s"] / p1["particle_steps_per_s
 assert abs(p2["efficiency"] - p2["speedup"] / 2) < 1e-9, p2
 assert j["busy"] == (j["load_average"] >= 0.5), j
 assert ("warning: the machine is busy" in r.stdout) == j["busy"], r.stdout
+# The round trip of a cache line between the first two allowed CPUs, before and after (null with
+# one CPU, or where pinning is not allowed), in the table as in the JSON.
+rt = j["round_trip_ns"]
+line = re.search(r"a cache line's round trip between CPUs (\d+) and (\d+): (\d+) ns before, (\d+) ns after", r.stdout)
+if len(os.sched_getaffinity(0)) < 2:
+    assert rt is None and line is None, (rt, r.stdout)
+if rt is not None:
+    assert line, r.stdout
+    assert len(rt["cpus"]) == 2 and rt["cpus"][0] != rt["cpus"][1], rt
+    assert [int(line.group(1)), int(line.group(2))] == rt["cpus"], (rt, line.group(0))
+    assert rt["before"] > 0 and rt["after"] > 0, rt
+    assert abs(int(line.group(3)) - rt["before"]) <= 1 and abs(int(line.group(4)) - rt["after"]) <= 1, (rt, line.group(0))
+else:
+    assert line is None, r.stdout
 
 # The second call loads the cached bed, and the default thread list starts at 1.
 r = bench("--quiet")
