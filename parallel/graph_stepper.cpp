@@ -45,8 +45,9 @@ using Node = tbb::flow::continue_node<tbb::flow::continue_msg>;
 // own (oneTBB's lightweight policy): the joins, and each band chain's nodes after the one that
 // claimed the band, so the chain stays on that thread. The nodes that must run beside each
 // other (predict, bin, broadphase, gather) stay ordinary: a node's lightweight successors would
-// run one after another on its thread. (Each task saved spares a few atomics on lines the other
-// core wrote, about 0.5 us apiece on the VM of bench/README.md.)
+// run one after another on its thread. (Measured with the copy that bin() no longer makes:
+// 0.99-1.00x in bench_step, bench/README.md; kept because a chain then stays on its thread by
+// construction, not by the scheduler's choice.)
 using Inline = tbb::flow::continue_node<tbb::flow::continue_msg, tbb::flow::lightweight>;
 using laws::CundallStrack;
 using laws::NoFriction;
@@ -380,7 +381,7 @@ bool GraphStepper::Impl::appendParticles() {
 
 // New particles or a new layout: the pairs are found again at the next step.
 void GraphStepper::Impl::sizeSkinBuffers() {
-  const ParticleStore& p = w.particles;  // (its arrays may be reallocated below, not resized)
+  const ParticleStore& p = w.particles;
   const int n = p.size();
   next_band.resize(n, -1);
   for (int b = 0; b < static_cast<int>(bands.size()); ++b)
